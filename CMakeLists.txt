@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+project(vts VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(VTS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VTS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+# Warnings apply to our own targets only (vts_warnings), not to third-party headers.
+add_library(vts_warnings INTERFACE)
+# -Wno-array-bounds: GCC 12 reports false positives inside Eigen's SSE loads of fixed-size vectors.
+target_compile_options(vts_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-array-bounds)
+
+find_package(absl REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE VTS_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VTS_GIT_VERSION)
+  set(VTS_GIT_VERSION "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(tools)
+if(EXISTS ${CMAKE_SOURCE_DIR}/proto/CMakeLists.txt)
+  add_subdirectory(proto)
+  add_subdirectory(server)
+  add_subdirectory(client)
+endif()
+
+if(VTS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VTS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,20 @@
+# vts_core: domains, belief and filter, planner, oracle models, agent and evaluation.
+# Depends on Eigen, abseil and OpenCV only; never on gRPC, protobuf or LibTorch.
+add_library(vts_core
+  agent/agent.cc
+  belief/particle_belief.cc
+  belief/particle_filter.cc
+  domain/domain_factory.cc
+  domain/floor_positioning.cc
+  models/floor_oracle_model.cc
+  models/oracle_factory.cc
+  planner/pft_dpw.cc
+  planner/planner_options.cc
+  planner/search_tree.cc
+)
+target_include_directories(vts_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vts_core
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PRIVATE vts_warnings)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)

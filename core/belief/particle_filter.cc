@@ -1,0 +1,83 @@
+#include "core/belief/particle_filter.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace vts::belief {
+
+absl::Status FilterOptions::Validate() const {
+  if (num_particles < 1 || num_particles > 100000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("filter num_particles is ", num_particles, "; must be in [1, 100000]"));
+  }
+  if (resample_every < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("filter resample_every is ", resample_every, "; must be at least 1"));
+  }
+  if (!(proposal_fraction >= 0.0 && proposal_fraction <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("filter proposal_fraction is ", proposal_fraction, "; must be in [0, 1]"));
+  }
+  if (!(proposal_decay >= 0.0 && proposal_decay <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("filter proposal_decay is ", proposal_decay, "; must be in [0, 1]"));
+  }
+  return absl::OkStatus();
+}
+
+ParticleFilter::ParticleFilter(const domain::Domain& domain, const models::ObservationModel& model,
+                               FilterOptions options)
+    : domain_(domain), model_(model), options_(options) {}
+
+ParticleBelief ParticleFilter::Initialize(Rng& rng) const {
+  ParticleBelief belief;
+  domain_.SampleInitialStates(rng, options_.num_particles, belief.particles.states);
+  belief.particles.weights.resize(options_.num_particles);
+  belief.particles.SetUniformWeights();
+  return belief;
+}
+
+bool ParticleFilter::Reweight(const Features& features, ParticleBelief& belief) const {
+  Eigen::VectorXf scores;
+  model_.Density(features, belief.particles.states, scores);
+  Eigen::VectorXf log_weights = belief.particles.weights.array().log().matrix();
+  ApplyLikelihood(options_.likelihood_rule, scores, log_weights);
+  const bool ok = NormalizeLogWeights(log_weights);
+  belief.particles.weights = std::move(log_weights);
+  return ok;
+}
+
+int ParticleFilter::ProposalCount(int step) const {
+  const double exact = options_.proposal_fraction * options_.num_particles *
+                       std::pow(options_.proposal_decay, step);
+  // The epsilon keeps products that are integers in exact arithmetic (30·0.9 = 27) from rounding
+  // down to the integer below.
+  return static_cast<int>(std::floor(exact + 1e-9));
+}
+
+void ParticleFilter::ResampleIfDue(const Features& features, Rng& rng,
+                                   ParticleBelief& belief) const {
+  if (belief.step % options_.resample_every != 0) return;
+  const int n = options_.num_particles;
+  const int proposed = ProposalCount(belief.step);
+  StateMatrix next(n, belief.particles.dim());
+  SystematicResample(belief.particles.states, belief.particles.weights, rng,
+                     next.topRows(n - proposed));
+  StateMatrix fresh;
+  model_.Propose(features, proposed, rng, fresh);
+  next.bottomRows(proposed) = fresh;
+  belief.particles.states = std::move(next);
+  belief.particles.weights.resize(n);
+  belief.particles.SetUniformWeights();
+}
+
+void ParticleFilter::Predict(int action, ParticleBelief& belief) const {
+  domain::TransitionOutcome outcome;
+  StateMatrix moved;
+  domain_.Transition(belief.particles.states, action, moved, outcome);
+  belief.particles.states = std::move(moved);
+  ++belief.step;
+}
+
+}  // namespace vts::belief

@@ -1,0 +1,58 @@
+// File: particle_filter.h
+// ParticleFilter: the real-step belief update of VTS (shared/spec/VTS.md §5), in three stages a
+// caller runs in order each step:
+//   Reweight(o_t)        measurement update with Z under the configured likelihood rule;
+//   ResampleIfDue(o_t)   every `resample_every` steps: resample, inject ⌊p·N·decay^t⌋ proposals
+//                        from P(o_t), weights uniform;
+//   Predict(a_t)         move every particle with the domain's collision-aware transition; t += 1.
+// The filter holds no belief of its own: it transforms a ParticleBelief the caller owns. Const and
+// thread safe; scratch buffers are per call.
+#pragma once
+
+#include "absl/status/status.h"
+#include "core/belief/likelihood_rule.h"
+#include "core/belief/particle_belief.h"
+#include "core/domain/domain.h"
+#include "core/models/observation_model.h"
+
+namespace vts::belief {
+
+struct FilterOptions {
+  int num_particles = 100;
+  int resample_every = 3;          // resample when step % resample_every == 0
+  double proposal_fraction = 0.3;  // share of particles drawn from P at step 0
+  double proposal_decay = 0.9;     // per-step decay of that share
+  LikelihoodRule likelihood_rule = LikelihoodRule::kDensityRatio;
+
+  absl::Status Validate() const;
+};
+
+class ParticleFilter {
+ public:
+  ParticleFilter(const domain::Domain& domain, const models::ObservationModel& model,
+                 FilterOptions options);
+
+  const FilterOptions& options() const { return options_; }
+
+  // A fresh belief: num_particles draws from the domain's start distribution, uniform weights.
+  ParticleBelief Initialize(Rng& rng) const;
+
+  // Measurement update. Returns false (and leaves weights uniform) on particle depletion.
+  bool Reweight(const Features& features, ParticleBelief& belief) const;
+
+  // Number of particles P contributes when resampling at `step`: ⌊fraction·N·decay^step⌋.
+  int ProposalCount(int step) const;
+
+  // Resample and inject proposals if `belief.step` is a resampling step; otherwise nothing.
+  void ResampleIfDue(const Features& features, Rng& rng, ParticleBelief& belief) const;
+
+  // Transition of every particle by `action`; advances the step counter.
+  void Predict(int action, ParticleBelief& belief) const;
+
+ private:
+  const domain::Domain& domain_;
+  const models::ObservationModel& model_;
+  FilterOptions options_;
+};
+
+}  // namespace vts::belief

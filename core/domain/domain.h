@@ -1,0 +1,92 @@
+// File: domain.h
+// Domain: what a POMDP problem supplies to the filter, the planner and the simulated environment.
+// Everything is batched over particles and writes into caller-owned buffers, so the planner's hot
+// loop never allocates. A Domain is immutable after construction and thread safe: one instance is
+// shared by every session that uses it. Task overrides (extra traps, another goal) are constructor
+// arguments of the concrete domain (see domain_factory.h), never globals.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/types.h"
+#include "core/util/rng.h"
+
+namespace vts::domain {
+
+struct DomainSpec {
+  std::string name;         // "floor" or "lightdark"
+  int state_dim = 0;        // columns of a StateMatrix
+  int num_actions = 0;      // actions are 0..num_actions-1
+  int action_dim = 0;       // length of an action vector
+  int observation_dim = 0;  // values in a vector observation (0 for images)
+  int image_height = 0, image_width = 0, image_channels = 0;  // image observations only
+  double discount = 0.99;
+  int max_steps = 200;
+  Eigen::VectorXf state_lower, state_upper;  // bounding box of valid states
+};
+
+// Per-particle results of the planner's transition.
+struct TransitionOutcome {
+  Eigen::VectorXf rewards;               // planner reward per particle (includes shaping)
+  std::vector<unsigned char> terminal;   // 1 when the particle reached the goal
+  void Resize(int n) {
+    rewards.resize(n);
+    terminal.resize(n);
+  }
+};
+
+// One step of the true environment.
+struct EnvStep {
+  double reward = 0.0;   // environment reward only: +100 goal, -100 per trap entry
+  bool reached_goal = false;
+  bool blocked = false;  // the move collided and the state did not change
+};
+
+class Domain {
+ public:
+  virtual ~Domain() = default;
+
+  // [required] Sizes, discount, step limit and bounds.
+  virtual const DomainSpec& spec() const = 0;
+
+  // [required] Draws `n` states from the start distribution into `out` (resized to n×state_dim).
+  virtual void SampleInitialStates(Rng& rng, int n, StateMatrix& out) const = 0;
+
+  // [required] The displacement of action `action` (length spec().action_dim).
+  virtual Eigen::VectorXf ActionVector(int action) const = 0;
+
+  // [required] Moves every row of `in` by `action` (collision-aware) into `out` (same shape; may
+  // alias `in`) and fills `outcome` with the planner's reward per particle, shaping included, and the
+  // terminal mask. Inputs must be valid; this is the hot path and does no checking.
+  virtual void Transition(const StateMatrix& in, int action, StateMatrix& out,
+                          TransitionOutcome& outcome) const = 0;
+
+  // [required] One step of the real environment: moves `state` in place, returns its reward.
+  virtual EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const = 0;
+
+  // [required] The true sensor: the observation the environment emits in `state`.
+  virtual Observation Sense(StateRow state, Rng& rng) const = 0;
+
+  // [required] Leaf value estimate of a (normalized, non-terminal) belief, used by the planner.
+  virtual double RolloutValue(const ParticleSet& belief, Rng& rng) const = 0;
+
+  // [required] Whether `state` is a goal (absorbing) state.
+  virtual bool IsTerminal(StateRow state) const = 0;
+
+  // [required] OK when `observation` has this domain's shape and finite values; otherwise
+  // INVALID_ARGUMENT saying what was wrong.
+  virtual absl::Status ValidateObservation(const Observation& observation) const = 0;
+
+  // [optional] The certainty-equivalent greedy action for `belief` (the baseline planner).
+  virtual int GreedyAction(const ParticleSet& belief) const = 0;
+
+  // [optional] How far a belief's mean state is from the true state (the evaluation's particle
+  // distance). Domains with known state components (a heading) leave them out.
+  virtual double BeliefError(StateRow belief_mean, StateRow true_state) const {
+    return (belief_mean - true_state).norm();
+  }
+};
+
+}  // namespace vts::domain

@@ -1,0 +1,196 @@
+#include "core/planner/pft_dpw.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "core/belief/particle_belief.h"
+
+namespace vts::planner {
+namespace {
+
+int SampleIndex(const Eigen::VectorXf& weights, Rng& rng) {
+  double u = rng.Uniform();
+  const int n = static_cast<int>(weights.size());
+  for (int i = 0; i < n; ++i) {
+    u -= weights[i];
+    if (u < 0.0) return i;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    if (weights[i] > 0.0f) return i;
+  }
+  return n - 1;
+}
+
+}  // namespace
+
+PftDpwPlanner::PftDpwPlanner(const domain::Domain& domain, const models::ObservationModel& model,
+                             PlannerOptions options)
+    : domain_(domain), model_(model), options_(options) {}
+
+absl::StatusOr<PlanResult> PftDpwPlanner::Plan(const ParticleSet& root, Rng& rng,
+                                               StopCondition stop, PlannerWorkspace& ws) const {
+  const auto start = StopCondition::Clock::now();
+  const int dim = domain_.spec().state_dim;
+  if (root.size() == 0) return absl::InvalidArgumentError("root belief has no particles");
+  if (root.dim() != dim || root.weights.size() != root.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("root belief has ", root.size(), "x", root.dim(), " states and ",
+                     root.weights.size(), " weights; domain '", domain_.spec().name,
+                     "' has state size ", dim));
+  }
+  if (domain_.spec().num_actions > 32) {
+    return absl::InvalidArgumentError("PFT-DPW supports at most 32 actions");
+  }
+  if (options_.time_budget.count() > 0) stop.WithTimeBudget(options_.time_budget);
+  const int64_t max_queries = std::min<int64_t>(stop.max_queries(), options_.max_queries);
+
+  const int n = options_.particles_per_node;
+  SearchTree& tree = ws.tree;
+  tree.Clear(n, dim);
+  // Beyond a few thousand nodes the tree grows on demand (time-budgeted searches).
+  tree.Reserve(static_cast<int>(std::min<int64_t>(max_queries, 4096)) + 1, n, dim);
+  const int32_t root_id = tree.AddBelief(0, 0.0f, false);
+  // The root keeps the filter's weighted particles; resample only if the sizes differ.
+  if (root.size() == n) {
+    tree.Particles(root_id) = root.states;
+    ws.root_weights = root.weights;
+  } else {
+    belief::SystematicResample(root.states, root.weights, rng, tree.Particles(root_id));
+    ws.root_weights.setConstant(n, 1.0f / n);
+  }
+
+  PlanResult result;
+  while (result.queries < max_queries && !stop.ShouldStop(result.queries)) {
+    Simulate(root_id, options_.max_depth, rng, ws);
+    ++result.queries;
+  }
+  result.truncated = result.queries < max_queries;
+
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (int32_t a = tree.belief_first_action[root_id]; a != SearchTree::kNone;
+       a = tree.action_next_sibling[a]) {
+    result.root_actions.push_back({tree.action_index[a], tree.action_q[a], tree.action_visits[a]});
+    if (tree.action_visits[a] > 0 && tree.action_q[a] > best_q) {
+      best_q = tree.action_q[a];
+      result.action = tree.action_index[a];
+    }
+  }
+  std::sort(result.root_actions.begin(), result.root_actions.end(),
+            [](const RootActionStats& x, const RootActionStats& y) { return x.action < y.action; });
+  if (best_q == -std::numeric_limits<double>::infinity()) {
+    result.fallback = true;
+    result.action = domain_.GreedyAction(root);
+  }
+  result.belief_nodes = tree.num_beliefs();
+  result.action_nodes = tree.num_actions();
+  for (int b = 0; b < tree.num_beliefs(); ++b) {
+    result.max_depth = std::max(result.max_depth, static_cast<int>(tree.belief_depth[b]));
+  }
+  result.elapsed = std::chrono::duration_cast<std::chrono::microseconds>(
+      StopCondition::Clock::now() - start);
+  return result;
+}
+
+int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, PlannerWorkspace& ws) const {
+  SearchTree& tree = ws.tree;
+  const int num_actions = domain_.spec().num_actions;
+  const int children = tree.belief_num_actions[b];
+  const double limit =
+      options_.action_widening_k * std::pow(tree.belief_visits[b], options_.action_widening_alpha);
+  if (children < num_actions && children <= limit) {
+    // Uniform among the actions not yet tried here (no duplicate siblings).
+    const uint32_t untried = ~tree.belief_tried_mask[b] & ((num_actions == 32) ? ~0u : ((1u << num_actions) - 1));
+    int k = rng.UniformInt(std::popcount(untried));
+    uint32_t bits = untried;
+    while (k-- > 0) bits &= bits - 1;
+    return tree.AddAction(b, std::countr_zero(bits));
+  }
+  const double log_n = std::log(std::max(1, tree.belief_visits[b]));
+  int32_t best = SearchTree::kNone;
+  double best_ucb = -std::numeric_limits<double>::infinity();
+  for (int32_t a = tree.belief_first_action[b]; a != SearchTree::kNone;
+       a = tree.action_next_sibling[a]) {
+    const int visits = tree.action_visits[a];
+    const double ucb = visits == 0 ? std::numeric_limits<double>::infinity()
+                                   : tree.action_q[a] + options_.exploration *
+                                                            std::sqrt(log_n / visits);
+    if (ucb > best_ucb) {
+      best_ucb = ucb;
+      best = a;
+    }
+  }
+  return best;
+}
+
+double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace& ws) const {
+  SearchTree& tree = ws.tree;
+  if (depth == 0 || tree.belief_terminal[b]) return 0.0;
+  const int32_t a = SelectAction(b, rng, ws);
+  const double gamma = options_.discount;
+  double total;
+  const double obs_limit = options_.observation_widening_k *
+                           std::pow(tree.action_visits[a], options_.observation_widening_alpha);
+  if (tree.action_num_beliefs[a] <= obs_limit) {
+    const int32_t child = ExpandBelief(b, a, rng, ws);
+    total = tree.belief_reward[child];
+    if (!tree.belief_terminal[child]) {
+      ws.node_view.states = tree.Particles(child);
+      ws.node_view.weights.setConstant(options_.particles_per_node,
+                                       1.0f / options_.particles_per_node);
+      total += gamma * domain_.RolloutValue(ws.node_view, rng);
+    }
+  } else {
+    int k = rng.UniformInt(tree.action_num_beliefs[a]);
+    int32_t child = tree.action_first_belief[a];
+    while (k-- > 0) child = tree.belief_next_sibling[child];
+    total = tree.belief_reward[child] + gamma * Simulate(child, depth - 1, rng, ws);
+  }
+  ++tree.belief_visits[b];
+  ++tree.action_visits[a];
+  tree.action_q[a] += (total - tree.action_q[a]) / tree.action_visits[a];
+  return total;
+}
+
+int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rng,
+                                    PlannerWorkspace& ws) const {
+  SearchTree& tree = ws.tree;
+  const int n = options_.particles_per_node;
+  const int action = tree.action_index[action_node];
+  domain_.Transition(tree.Particles(parent), action, ws.moved, ws.outcome);
+
+  // Parent weights: the root's are the filter's, every other node is uniform after resampling.
+  ws.weights.resize(n);
+  if (parent == 0) {
+    ws.weights = ws.root_weights;
+  } else {
+    ws.weights.setConstant(1.0f / n);
+  }
+  const float reward = ws.weights.dot(ws.outcome.rewards);
+  // Particles that reached the goal leave the belief; if all did, the node is terminal.
+  float alive = 0.0f;
+  for (int i = 0; i < n; ++i) {
+    if (ws.outcome.terminal[i]) ws.weights[i] = 0.0f;
+    alive += ws.weights[i];
+  }
+  const bool terminal = alive <= 0.0f;
+  const int32_t child = tree.AddBelief(tree.belief_depth[parent] + 1, reward, terminal);
+  tree.LinkBelief(action_node, child);
+  if (terminal) return child;
+  ws.weights /= alive;
+
+  const int observed = SampleIndex(ws.weights, rng);
+  model_.Generate(ws.moved.row(observed), rng, ws.imagined);
+  model_.Density(ws.imagined, ws.moved, ws.scores);
+  Eigen::VectorXf& log_weights = ws.node_view.weights;
+  log_weights = ws.weights.array().log().matrix();
+  belief::ApplyLikelihood(options_.likelihood_rule, ws.scores, log_weights);
+  if (!belief::NormalizeLogWeights(log_weights)) log_weights = ws.weights;
+
+  belief::SystematicResample(ws.moved, log_weights, rng, tree.Particles(child));
+  return child;
+}
+
+}  // namespace vts::planner

@@ -1,0 +1,37 @@
+// File: planner_options.h
+// PlannerOptions: the PFT-DPW parameters, with the paper's values as defaults
+// (shared/spec/VTS.md §6), and Validate() against the limits a service accepts.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+
+#include "absl/status/status.h"
+#include "core/belief/likelihood_rule.h"
+
+namespace vts::planner {
+
+struct PlannerOptions {
+  int max_queries = 100;                            // simulations per decision
+  std::chrono::microseconds time_budget{0};         // 0: no time limit (queries only)
+  double exploration = 10.0;                        // UCB constant c
+  double action_widening_k = 3.0;                   // k_a
+  double action_widening_alpha = 0.25;              // α_a
+  double observation_widening_k = 4.0;              // k_o
+  double observation_widening_alpha = 0.25;         // α_o
+  int particles_per_node = 100;
+  int max_depth = 10;
+  double discount = 0.99;
+  belief::LikelihoodRule likelihood_rule = belief::LikelihoodRule::kDensityRatio;
+
+  // Upper limits accepted from untrusted callers.
+  static constexpr int kMaxQueries = 100000;
+  static constexpr int kMaxParticles = 10000;
+  static constexpr int kMaxDepth = 100;
+  static constexpr std::chrono::seconds kMaxTimeBudget{60};
+
+  // INVALID_ARGUMENT naming the first field out of range.
+  absl::Status Validate() const;
+};
+
+}  // namespace vts::planner

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# vts_add_test(<path/name_test> [LIBS ...]): one GoogleTest binary per test file, mirroring the
+# source tree (tests/core/planner/pft_dpw_test.cc → target core_planner_pft_dpw_test).
+function(vts_add_test source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  string(REPLACE "/" "_" target "${source}")
+  add_executable(${target} ${source}.cc)
+  target_link_libraries(${target} PRIVATE vts_core vts_warnings GTest::gtest GTest::gtest_main GTest::gmock ${ARG_LIBS})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vts_add_test(core/domain/floor_positioning_test)
+vts_add_test(core/belief/particle_filter_test)
+vts_add_test(core/planner/pft_dpw_test)
+vts_add_test(core/models/floor_oracle_model_test)
+vts_add_test(core/agent/agent_test)
+vts_add_test(core/eval/episode_runner_test)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)
