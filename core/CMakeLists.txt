@@ -2,6 +2,7 @@
 # Depends on Eigen, abseil and OpenCV only; never on gRPC, protobuf or LibTorch.
 add_library(vts_core
   agent/agent.cc
+  util/progress_bar.cc
   belief/particle_belief.cc
   belief/particle_filter.cc
   domain/domain_factory.cc
@@ -16,5 +17,18 @@ target_include_directories(vts_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vts_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
   PRIVATE vts_warnings)
+
+# vts_eval: the evaluation harness (episodes, reports, pictures), shared by vts-eval and vts-client.
+add_library(vts_eval
+  domain/floor_render.cc
+  eval/environment.cc
+  eval/episode_runner.cc
+  eval/local_controller.cc
+  eval/render.cc
+  eval/report.cc
+)
+target_link_libraries(vts_eval
+  PUBLIC vts_core nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE vts_warnings absl::str_format)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)

@@ -1,0 +1,135 @@
+// vts-eval: runs N evaluation episodes in-process (the paper's protocol, shared/spec/VTS.md §7) and
+// prints a paper-style table; --json writes the full report, --render writes pictures.
+//
+//   vts-eval --domain floor --model oracle --planner vts --episodes 1000 --seed 1 --json out.json
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "core/domain/domain_factory.h"
+#include "core/eval/local_controller.h"
+#include "core/eval/render.h"
+#include "core/eval/report.h"
+#include "core/util/progress_bar.h"
+#include "tools/model_source.h"
+
+ABSL_FLAG(std::string, domain, "floor", "domain: floor");
+ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
+ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
+ABSL_FLAG(int, episodes, 100, "number of episodes");
+ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
+ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
+ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
+ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
+ABSL_FLAG(int, jobs, 1, "episodes run in parallel (plan times are per core only with 1)");
+ABSL_FLAG(std::string, json, "", "write the JSON report here");
+ABSL_FLAG(std::string, render, "", "write PNG pictures of the first --render_episodes episodes here");
+ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
+
+namespace {
+
+absl::Status Run() {
+  using namespace vts;
+  const std::string domain_name = absl::GetFlag(FLAGS_domain);
+  auto domain_or = domain::MakeDomain(domain_name);
+  if (!domain_or.ok()) return domain_or.status();
+  std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
+  auto model_or = tools::LoadModel(absl::GetFlag(FLAGS_model), domain_name);
+  if (!model_or.ok()) return model_or.status();
+  std::shared_ptr<const models::ObservationModel> model = *model_or;
+
+  agent::AgentOptions options;
+  const std::string planner_name = absl::GetFlag(FLAGS_planner);
+  if (planner_name == "greedy") {
+    options.planner_kind = agent::PlannerKind::kGreedy;
+  } else if (planner_name != "vts") {
+    return absl::InvalidArgumentError(absl::StrCat("--planner must be vts or greedy, not '",
+                                                   planner_name, "'"));
+  }
+  auto rule = belief::ParseLikelihoodRule(absl::GetFlag(FLAGS_likelihood));
+  if (!rule.ok()) return rule.status();
+  options.filter.likelihood_rule = options.planner.likelihood_rule = *rule;
+  options.planner.max_queries = absl::GetFlag(FLAGS_queries);
+  options.planner.time_budget =
+      std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
+
+  const int episodes = absl::GetFlag(FLAGS_episodes);
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  const int jobs = std::max(1, std::min(absl::GetFlag(FLAGS_jobs), episodes));
+  const std::string render_dir = absl::GetFlag(FLAGS_render);
+  const int render_episodes = render_dir.empty() ? 0 : absl::GetFlag(FLAGS_render_episodes);
+  if (episodes < 1) return absl::InvalidArgumentError("--episodes must be at least 1");
+
+  std::vector<eval::EpisodeResult> results(episodes);
+  std::atomic<int> next{0}, done{0};
+  std::mutex mutex;
+  absl::Status first_error;
+  ProgressBar progress("eval", episodes);
+  auto worker = [&] {
+    auto agent = agent::Agent::Create(domain, model, options);
+    if (!agent.ok()) {
+      std::lock_guard<std::mutex> lock(mutex);
+      first_error.Update(agent.status());
+      return;
+    }
+    eval::LocalController controller(std::move(*agent));
+    for (int e = next++; e < episodes; e = next++) {
+      eval::EpisodeTrace trace;
+      const bool render = e < render_episodes;
+      auto result = eval::RunEpisode(*domain, controller, seed, e, render ? &trace : nullptr);
+      absl::Status status = result.status();
+      if (result.ok()) {
+        results[e] = std::move(*result);
+        if (render) status = eval::RenderEpisode(*domain, trace, e, render_dir);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      first_error.Update(status);
+      progress.Update(++done);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  progress.Finish();
+  if (!first_error.ok()) return first_error;
+
+  const eval::Summary summary = eval::Summarize(results);
+  const std::string label = absl::StrCat(domain_name, " ", planner_name, "/", model->specs().name);
+  std::cout << eval::FormatTable(label, summary);
+  const std::string json_path = absl::GetFlag(FLAGS_json);
+  if (!json_path.empty()) {
+    nlohmann::json config = {{"domain", domain_name},
+                             {"model", absl::GetFlag(FLAGS_model)},
+                             {"planner", planner_name},
+                             {"seed", seed},
+                             {"queries", options.planner.max_queries},
+                             {"time_budget_ms", absl::GetFlag(FLAGS_time_budget_ms)},
+                             {"likelihood", absl::GetFlag(FLAGS_likelihood)},
+                             {"jobs", jobs},
+                             {"runner", "vts-eval"}};
+    std::ofstream out(json_path);
+    out << eval::ToJson(summary, results, config).dump(2) << "\n";
+    if (!out) return absl::InternalError(absl::StrCat("failed to write '", json_path, "'"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("Evaluates a VTS planner in-process over N episodes.");
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = Run();
+  if (!status.ok()) {
+    std::fprintf(stderr, "vts-eval: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}
