@@ -42,6 +42,11 @@ struct Observation {
   int channels = 0;
 
   bool is_image() const { return height > 0; }
+  static Observation FromValues(std::vector<float> values) {
+    Observation o;
+    o.values = std::move(values);
+    return o;
+  }
 };
 
 // An observation after the model's particle-independent encoding (for example Z's observation

@@ -1,0 +1,92 @@
+#include "core/agent/agent.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/domain/floor_positioning.h"
+#include "core/models/floor_oracle_model.h"
+#include "tests/testing/status_matchers.h"
+
+namespace vts::agent {
+namespace {
+
+using ::testing::HasSubstr;
+using vts::testing::IsOk;
+using vts::testing::StatusIs;
+
+std::unique_ptr<Agent> MakeAgent(AgentOptions options = {}) {
+  auto agent = Agent::Create(std::make_shared<domain::FloorPositioning>(),
+                             std::make_shared<models::FloorOracleModel>(), options);
+  EXPECT_THAT(agent, IsOk());
+  return std::move(agent).value();
+}
+
+Observation Obs(float l, float d, float r, float u) { return Observation::FromValues({l, d, r, u}); }
+
+TEST(AgentTest, PlanBeforeTheFirstObservationIsAPreconditionError) {
+  auto agent = MakeAgent();
+  planner::PlannerWorkspace ws;
+  EXPECT_THAT(agent->Plan(StopCondition(), ws),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("before the first")));
+  EXPECT_THAT(agent->Observe(3, Obs(1, 0.25f, 1, 0.25f)),
+              StatusIs(absl::StatusCode::kFailedPrecondition));
+}
+
+TEST(AgentTest, RejectedObservationsLeaveTheBeliefUnchanged) {
+  auto agent = MakeAgent();
+  agent->Reset(5);
+  ASSERT_THAT(agent->Observe(std::nullopt, Obs(1, 0.25f, 1, 0.25f)), IsOk());
+  const belief::ParticleBelief before = agent->belief();
+  EXPECT_THAT(agent->Observe(8, Obs(1, 0.25f, 1, 0.25f)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action 8 is out of range")));
+  EXPECT_THAT(agent->Observe(0, Obs(1, NAN, 1, 0.25f)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("not finite")));
+  EXPECT_THAT(agent->Observe(0, Observation::FromValues({1, 2, 3})),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 values")));
+  EXPECT_EQ(agent->belief().particles.states, before.particles.states);
+  EXPECT_EQ(agent->belief().particles.weights, before.particles.weights);
+  EXPECT_EQ(agent->belief().step, before.step);
+}
+
+TEST(AgentTest, ObserveWithAnActionAdvancesTheStep) {
+  auto agent = MakeAgent();
+  agent->Reset(5);
+  ASSERT_THAT(agent->Observe(std::nullopt, Obs(1, 0.25f, 1, 0.25f)), IsOk());
+  EXPECT_EQ(agent->belief().step, 0);
+  ASSERT_THAT(agent->Observe(0, Obs(1.05f, 0.25f, 0.95f, 0.25f)), IsOk());
+  EXPECT_EQ(agent->belief().step, 1);
+  EXPECT_NEAR(agent->belief().particles.weights.sum(), 1.0, 1e-5);
+}
+
+TEST(AgentTest, SameSeedSameDecisions) {
+  auto a = MakeAgent(), b = MakeAgent();
+  planner::PlannerWorkspace ws;
+  a->Reset(11);
+  b->Reset(11);
+  const Observation o = Obs(1, 0.2f, 1, 0.3f);
+  ASSERT_THAT(a->Observe(std::nullopt, o), IsOk());
+  ASSERT_THAT(b->Observe(std::nullopt, o), IsOk());
+  auto pa = a->Plan(StopCondition(), ws);
+  auto pb = b->Plan(StopCondition(), ws);
+  ASSERT_THAT(pa, IsOk());
+  ASSERT_THAT(pb, IsOk());
+  EXPECT_EQ(pa->action, pb->action);
+  EXPECT_EQ(pa->belief_nodes, pb->belief_nodes);
+}
+
+TEST(AgentTest, CreateValidates) {
+  AgentOptions options;
+  options.filter.likelihood_rule = belief::LikelihoodRule::kReferenceAdditive;
+  EXPECT_THAT(Agent::Create(std::make_shared<domain::FloorPositioning>(),
+                            std::make_shared<models::FloorOracleModel>(), options),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("likelihood rule")));
+  auto agent = MakeAgent();
+  planner::PlannerOptions bad;
+  bad.max_depth = 0;
+  EXPECT_THAT(agent->SetPlannerOptions(bad),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_depth")));
+  EXPECT_EQ(agent->options().planner.max_depth, 10);
+}
+
+}  // namespace
+}  // namespace vts::agent

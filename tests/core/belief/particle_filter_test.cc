@@ -1,0 +1,127 @@
+#include "core/belief/particle_filter.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/domain/floor_positioning.h"
+#include "core/models/floor_oracle_model.h"
+#include "tests/testing/status_matchers.h"
+
+namespace vts::belief {
+namespace {
+
+using vts::testing::StatusIs;
+
+class ParticleFilterTest : public ::testing::Test {
+ protected:
+  domain::FloorPositioning floor_;
+  models::FloorOracleModel oracle_;
+  ParticleFilter filter_{floor_, oracle_, FilterOptions{}};
+};
+
+TEST_F(ParticleFilterTest, ProposalCountsFollowTheDecaySchedule) {
+  // ⌊30·0.9^t⌋ at the resampling steps: 30, 21, 15, 11, ... and none from t = 33.
+  EXPECT_EQ(filter_.ProposalCount(0), 30);
+  EXPECT_EQ(filter_.ProposalCount(1), 27);
+  EXPECT_EQ(filter_.ProposalCount(3), 21);
+  EXPECT_EQ(filter_.ProposalCount(6), 15);
+  EXPECT_EQ(filter_.ProposalCount(9), 11);
+  EXPECT_EQ(filter_.ProposalCount(30), 1);
+  EXPECT_EQ(filter_.ProposalCount(33), 0);
+}
+
+TEST_F(ParticleFilterTest, InitializeGivesUniformWeights) {
+  Rng rng(1);
+  const ParticleBelief b = filter_.Initialize(rng);
+  ASSERT_EQ(b.particles.size(), 100);
+  EXPECT_EQ(b.step, 0);
+  EXPECT_NEAR(b.particles.weights.sum(), 1.0, 1e-5);
+  EXPECT_FLOAT_EQ(b.particles.weights[17], 0.01f);
+}
+
+TEST_F(ParticleFilterTest, ReweightNormalizesAndFavoursConsistentParticles) {
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.states << 1.0f, 0.25f, 1.0f, 0.3f;
+  b.particles.SetUniformWeights();
+  // Observation of (1.0, 0.25) without noise: particle 0 fits exactly, particle 1 is 0.05 off in
+  // d_down and d_up, so its log-likelihood is lower by 2·0.05²/(2·0.01²) = 25.
+  Features o(4);
+  o << 1.0f, 0.25f, 1.0f, 0.25f;
+  ASSERT_TRUE(filter_.Reweight(o, b));
+  EXPECT_NEAR(b.particles.weights.sum(), 1.0, 1e-6);
+  EXPECT_NEAR(b.particles.weights[1] / b.particles.weights[0], std::exp(-25.0), 1e-12);
+}
+
+TEST_F(ParticleFilterTest, ReferenceRuleIsFlat) {
+  FilterOptions options;
+  options.likelihood_rule = LikelihoodRule::kReferenceAdditive;
+  ParticleFilter reference(floor_, oracle_, options);
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.SetUniformWeights();
+  Eigen::VectorXf scores(2), log_w = Eigen::VectorXf::Zero(2);
+  scores << 0.0f, -100.0f;  // sigmoid: 0.5 and ~0
+  ApplyLikelihood(LikelihoodRule::kReferenceAdditive, scores, log_w);
+  EXPECT_NEAR(log_w[0], 0.5, 1e-6);
+  EXPECT_NEAR(log_w[1], 0.0, 1e-6);
+  log_w.setZero();
+  ApplyLikelihood(LikelihoodRule::kProbability, scores, log_w);
+  EXPECT_NEAR(log_w[0], std::log(0.5), 1e-6);
+  EXPECT_NEAR(log_w[1], -100.0, 1e-3);
+}
+
+TEST_F(ParticleFilterTest, DepletionLeavesUniformWeights) {
+  ParticleBelief b;
+  b.particles.Resize(3, 2);
+  b.particles.weights << 0.5f, 0.5f, 0.0f;
+  Eigen::VectorXf log_w = b.particles.weights.array().log().matrix();
+  log_w.setConstant(-INFINITY);
+  EXPECT_FALSE(NormalizeLogWeights(log_w));
+  EXPECT_FLOAT_EQ(log_w[2], 1.0f / 3.0f);
+}
+
+TEST_F(ParticleFilterTest, ResampleOnlyOnScheduleAndInjectProposals) {
+  Rng rng(5);
+  ParticleBelief b = filter_.Initialize(rng);
+  b.particles.weights.setZero();
+  b.particles.weights[0] = 1.0f;  // all mass on particle 0
+  const Eigen::RowVectorXf heavy = b.particles.states.row(0);
+  Features o(4);
+  o << 1.5f, 0.25f, 0.5f, 0.25f;  // a place far from the start region: (1.5, 0.25) or (1.5, 0.75)
+  b.step = 1;
+  ParticleBelief untouched = b;
+  filter_.ResampleIfDue(o, rng, b);
+  EXPECT_EQ(b.particles.states, untouched.particles.states);  // step 1: not a resampling step
+  b.step = 3;
+  filter_.ResampleIfDue(o, rng, b);
+  ASSERT_EQ(b.particles.size(), 100);
+  EXPECT_FLOAT_EQ(b.particles.weights[0], 0.01f);
+  for (int i = 0; i < 79; ++i) EXPECT_EQ(b.particles.states.row(i), heavy);  // 100 - 21
+  for (int i = 79; i < 100; ++i) {
+    EXPECT_NEAR(b.particles.states(i, 0), 1.5f, 0.05f);  // proposals near the observation
+  }
+}
+
+TEST_F(ParticleFilterTest, PredictMovesEveryParticleAndCountsSteps) {
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.states << 1.0f, 0.25f, 1.0f, 0.47f;
+  b.particles.SetUniformWeights();
+  filter_.Predict(2, b);  // north
+  EXPECT_FLOAT_EQ(b.particles.states(0, 1), 0.3f);
+  EXPECT_FLOAT_EQ(b.particles.states(1, 1), 0.47f);  // blocked by the middle wall
+  EXPECT_EQ(b.step, 1);
+}
+
+TEST(FilterOptionsTest, Validate) {
+  FilterOptions o;
+  o.num_particles = 0;
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument));
+  o = FilterOptions{};
+  o.proposal_fraction = 1.5;
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument));
+}
+
+}  // namespace
+}  // namespace vts::belief
