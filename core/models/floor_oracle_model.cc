@@ -52,14 +52,26 @@ void FloorOracleModel::Density(const Features& features, const StateMatrix& stat
 void FloorOracleModel::Propose(const Features& features, int n, Rng& rng, StateMatrix& out) const {
   out.resize(n, 2);
   if (n == 0) return;
-  const Eigen::RowVector4f o = features.head<4>().transpose();
-  const Eigen::VectorXf log_w =
-      -((grid_distances_.rowwise() - o).rowwise().squaredNorm()) * kInvTwoVariance;
-  const float max_log = log_w.maxCoeff();
-  std::vector<double> cumulative(log_w.size());
+  // Per-thread scratch: the grid is 80k cells, and fresh buffers of that size per call cost more
+  // in page faults than the arithmetic.
+  thread_local std::vector<float> exponent;
+  thread_local std::vector<double> cumulative;
+  const Eigen::Index cells = grid_distances_.rows();
+  exponent.resize(cells);
+  cumulative.resize(cells);
+  float min_exponent = INFINITY;
+  for (Eigen::Index c = 0; c < cells; ++c) {
+    const float* d = grid_distances_.row(c).data();
+    const float e0 = d[0] - features[0], e1 = d[1] - features[1];
+    const float e2 = d[2] - features[2], e3 = d[3] - features[3];
+    exponent[c] = (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3) * kInvTwoVariance;
+    min_exponent = std::min(min_exponent, exponent[c]);
+  }
+  // Cells more than e^-40 below the best carry no mass worth an exp().
   double total = 0.0;
-  for (int c = 0; c < log_w.size(); ++c) {
-    total += std::exp(static_cast<double>(log_w[c] - max_log));
+  for (Eigen::Index c = 0; c < cells; ++c) {
+    const float e = exponent[c] - min_exponent;
+    if (e < 40.0f) total += std::exp(-e);
     cumulative[c] = total;
   }
   for (int i = 0; i < n; ++i) {
