@@ -32,3 +32,4 @@ target_link_libraries(vts_eval
   PRIVATE vts_warnings absl::str_format)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
+#include "core/domain/light_dark.h"
 
 namespace vts::domain {
 namespace {
@@ -38,13 +39,48 @@ absl::StatusOr<std::unique_ptr<Domain>> MakeFloor(const TaskOverrides& overrides
   return std::make_unique<FloorPositioning>(std::move(task));
 }
 
+absl::StatusOr<Rect> LightDarkRect(const Region& r, absl::string_view what) {
+  if (r.is_disc() || !(r.width > 0) || !(r.height > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        what, ": Light-Dark regions are rectangles; give width > 0 and height > 0 (no radius)"));
+  }
+  if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.width) ||
+      !std::isfinite(r.height) || r.x < 0 || r.y < 0 || r.x + r.width > Hallway::kLength ||
+      r.y + r.height > Hallway::kWidth) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " (", r.x, ", ", r.y, ") size ", r.width,
+                                                   "x", r.height,
+                                                   " must lie in the 8.5x1.5 hallway"));
+  }
+  return Rect{r.x, r.y, r.width, r.height};
+}
+
+// "lightdark" has salt-and-pepper noise in the dark; "lightdark-occlusion" the occlusion variant.
+absl::StatusOr<std::unique_ptr<Domain>> MakeLightDark(const TaskOverrides& overrides,
+                                                      ImageNoise noise) {
+  LightDarkTask task;
+  task.noise = noise;
+  for (size_t i = 0; i < overrides.extra_traps.size(); ++i) {
+    auto rect = LightDarkRect(overrides.extra_traps[i], absl::StrCat("extra_traps[", i, "]"));
+    if (!rect.ok()) return rect.status();
+    task.extra_traps.push_back(*rect);
+  }
+  if (overrides.goal.has_value()) {
+    auto rect = LightDarkRect(*overrides.goal, "goal");
+    if (!rect.ok()) return rect.status();
+    task.goal = *rect;
+  }
+  return std::make_unique<LightDark>(std::move(task));
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<Domain>> MakeDomain(absl::string_view name,
                                                    const TaskOverrides& overrides) {
   if (name == "floor") return MakeFloor(overrides);
+  if (name == "lightdark") return MakeLightDark(overrides, ImageNoise::kSaltPepper);
+  if (name == "lightdark-occlusion") return MakeLightDark(overrides, ImageNoise::kOcclusion);
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown domain '", name, "' (known: floor)"));
+      absl::StrCat("unknown domain '", name, "' (known: floor, lightdark, lightdark-occlusion)"));
 }
 
 }  // namespace vts::domain
