@@ -17,10 +17,10 @@
 #include "core/eval/local_controller.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
+#include "core/models/model_loader.h"
 #include "core/util/progress_bar.h"
-#include "tools/model_source.h"
 
-ABSL_FLAG(std::string, domain, "floor", "domain: floor");
+ABSL_FLAG(std::string, domain, "floor", "domain: floor, lightdark or lightdark-occlusion");
 ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
@@ -41,7 +41,7 @@ absl::Status Run() {
   auto domain_or = domain::MakeDomain(domain_name);
   if (!domain_or.ok()) return domain_or.status();
   std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
-  auto model_or = tools::LoadModel(absl::GetFlag(FLAGS_model), domain_name);
+  auto model_or = models::LoadObservationModel(absl::GetFlag(FLAGS_model), domain->spec().name);
   if (!model_or.ok()) return model_or.status();
   std::shared_ptr<const models::ObservationModel> model = *model_or;
 

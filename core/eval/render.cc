@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/domain/floor_render.h"
+#include "core/domain/light_dark_render.h"
 
 namespace vts::eval {
 namespace {
@@ -17,6 +18,10 @@ absl::StatusOr<cv::Mat> Frame(const domain::Domain& domain, const EpisodeTrace& 
   const ParticleSet& belief = trace.beliefs[std::min(t, trace.beliefs.size() - 1)];
   if (const auto* floor = dynamic_cast<const domain::FloorPositioning*>(&domain)) {
     return domain::RenderFloor(*floor, path, belief);
+  }
+  if (const auto* light_dark = dynamic_cast<const domain::LightDark*>(&domain)) {
+    const Observation* image = t < trace.observations.size() ? &trace.observations[t] : nullptr;
+    return domain::DrawLightDark(*light_dark, &belief, trace.true_states[t], image);
   }
   return absl::UnimplementedError(
       absl::StrCat("no renderer for domain '", domain.spec().name, "'"));

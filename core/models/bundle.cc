@@ -1,0 +1,237 @@
+#include "core/models/bundle.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace vts::models {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr char kMagic[8] = {'V', 'T', 'S', 'W', 'G', 'T', '0', '1'};
+constexpr int64_t kMaxElements = int64_t{1} << 28;
+
+uint64_t Fnv1a(const char* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <typename T>
+void Put(std::string& buf, T value) {
+  buf.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+// Bounds-checked reader over the file contents; every failure is truncation.
+class Reader {
+ public:
+  Reader(const std::string& buf, size_t end) : buf_(buf), end_(end) {}
+  template <typename T>
+  bool Get(T& value) {
+    if (pos_ + sizeof(T) > end_) return false;
+    std::memcpy(&value, buf_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return true;
+  }
+  bool GetBytes(void* out, size_t n) {
+    if (n > end_ - pos_) return false;
+    std::memcpy(out, buf_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
+  size_t pos() const { return pos_; }
+
+ private:
+  const std::string& buf_;
+  size_t end_;
+  size_t pos_ = 0;
+};
+
+std::string ShapeString(const std::vector<int64_t>& shape) {
+  return absl::StrCat("[", absl::StrJoin(shape, ", "), "]");
+}
+
+}  // namespace
+
+absl::Status WriteWeights(const std::string& file, const TensorMap& tensors) {
+  std::string buf(kMagic, sizeof(kMagic));
+  Put<uint32_t>(buf, static_cast<uint32_t>(tensors.size()));
+  for (const auto& [name, t] : tensors) {
+    Put<uint32_t>(buf, static_cast<uint32_t>(name.size()));
+    buf += name;
+    Put<uint32_t>(buf, static_cast<uint32_t>(t.shape.size()));
+    for (int64_t d : t.shape) Put<int64_t>(buf, d);
+    buf.append(reinterpret_cast<const char*>(t.data.data()), t.data.size() * sizeof(float));
+  }
+  Put<uint64_t>(buf, Fnv1a(buf.data(), buf.size()));
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  out.close();
+  if (!out) return absl::InternalError(absl::StrCat("could not write weights file ", file));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TensorMap> ReadWeights(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("weights file ", file, " not found"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string buf = ss.str();
+  const auto truncated = [&file](const std::string& what) {
+    return absl::DataLossError(absl::StrCat("weights file ", file, " is truncated (", what, ")"));
+  };
+  if (buf.size() < sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t)) return truncated("header");
+  if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) {
+    return absl::DataLossError(absl::StrCat("weights file ", file, " has a bad magic number"));
+  }
+  const size_t body = buf.size() - sizeof(uint64_t);
+  Reader r(buf, body);
+  char magic[sizeof(kMagic)];
+  r.GetBytes(magic, sizeof(kMagic));
+  uint32_t count = 0;
+  r.Get(count);
+  TensorMap tensors;
+  for (uint32_t t = 0; t < count; ++t) {
+    uint32_t name_len = 0, rank = 0;
+    if (!r.Get(name_len) || name_len > 4096) return truncated("tensor name");
+    std::string name(name_len, '\0');
+    if (!r.GetBytes(name.data(), name_len) || !r.Get(rank) || rank > 8) return truncated(name);
+    Tensor tensor;
+    int64_t elements = 1;
+    for (uint32_t k = 0; k < rank; ++k) {
+      int64_t d = 0;
+      if (!r.Get(d) || d < 0 || d > kMaxElements) return truncated(name);
+      tensor.shape.push_back(d);
+      elements *= d;
+      if (elements > kMaxElements) return truncated(name);
+    }
+    tensor.data.resize(static_cast<size_t>(elements));
+    if (!r.GetBytes(tensor.data.data(), tensor.data.size() * sizeof(float))) return truncated(name);
+    tensors.emplace(std::move(name), std::move(tensor));
+  }
+  if (r.pos() != body) {
+    return absl::DataLossError(absl::StrCat("weights file ", file, " has ", body - r.pos(),
+                                            " unexpected bytes (corrupt)"));
+  }
+  uint64_t stored = 0;
+  std::memcpy(&stored, buf.data() + body, sizeof(stored));
+  if (stored != Fnv1a(buf.data(), body)) {
+    return absl::DataLossError(absl::StrCat("weights file ", file, " fails its checksum (corrupt)"));
+  }
+  return tensors;
+}
+
+absl::Status WriteBundle(const std::string& dir, nlohmann::json manifest, const TensorMap& tensors) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return absl::InternalError(absl::StrCat("could not create ", dir, ": ", ec.message()));
+  nlohmann::json list = nlohmann::json::object();
+  for (const auto& [name, t] : tensors) list[name] = t.shape;
+  manifest["weights"] = {{"file", kWeightsFile}, {"format", "VTSWGT01"}, {"tensors", list}};
+  if (absl::Status s = WriteWeights((fs::path(dir) / kWeightsFile).string(), tensors); !s.ok()) {
+    return s;
+  }
+  std::ofstream out(fs::path(dir) / kManifestFile, std::ios::trunc);
+  out << manifest.dump(2) << "\n";
+  out.close();
+  if (!out) return absl::InternalError(absl::StrCat("could not write the manifest in ", dir));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& expected_domain) {
+  if (!fs::is_directory(dir)) {
+    return absl::NotFoundError(absl::StrCat("model bundle folder ", dir, " not found"));
+  }
+  const fs::path manifest_path = fs::path(dir) / kManifestFile;
+  std::ifstream in(manifest_path);
+  if (!in) {
+    return absl::NotFoundError(absl::StrCat("model bundle ", dir, " has no ", kManifestFile));
+  }
+  Bundle bundle;
+  bundle.path = dir;
+  bundle.manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json& m = bundle.manifest;
+  if (m.is_discarded() || !m.is_object()) {
+    return absl::DataLossError(absl::StrCat(manifest_path.string(), " is not valid JSON"));
+  }
+  if (!m.contains("domain") || !m["domain"].is_string()) {
+    return absl::InvalidArgumentError(absl::StrCat(manifest_path.string(), " has no domain"));
+  }
+  const std::string domain = m["domain"].get<std::string>();
+  if (!expected_domain.empty() && domain != expected_domain) {
+    return absl::InvalidArgumentError(absl::StrCat("model bundle ", dir, " is for domain '", domain,
+                                                   "', not '", expected_domain, "'"));
+  }
+  if (!m.contains("weights") || !m["weights"].is_object() || !m["weights"].contains("file") ||
+      !m["weights"]["file"].is_string() || !m["weights"].contains("tensors") ||
+      !m["weights"]["tensors"].is_object()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(manifest_path.string(), " lacks weights.file / weights.tensors"));
+  }
+  const std::string weights_path =
+      (fs::path(dir) / m["weights"]["file"].get<std::string>()).string();
+  auto tensors = ReadWeights(weights_path);
+  if (!tensors.ok()) return tensors.status();
+  const nlohmann::json& listed = m["weights"]["tensors"];
+  for (const auto& [name, shape_json] : listed.items()) {
+    auto it = tensors->find(name);
+    if (it == tensors->end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("tensor ", name, " is in the manifest but not in ", weights_path));
+    }
+    std::vector<int64_t> shape;
+    if (shape_json.is_array()) {
+      for (const auto& d : shape_json) shape.push_back(d.is_number_integer() ? d.get<int64_t>() : -1);
+    }
+    if (shape != it->second.shape) {
+      return absl::InvalidArgumentError(absl::StrCat("tensor ", name, " has shape ",
+                                                     ShapeString(it->second.shape), " in ",
+                                                     weights_path, " but the manifest says ",
+                                                     ShapeString(shape)));
+    }
+  }
+  for (const auto& [name, t] : *tensors) {
+    if (!listed.contains(name)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("tensor ", name, " in ", weights_path, " is not in the manifest"));
+    }
+  }
+  bundle.tensors = std::move(*tensors);
+  return bundle;
+}
+
+absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(models_dir, ec)) {
+    return absl::NotFoundError(absl::StrCat("models directory ", models_dir, " not found"));
+  }
+  std::vector<BundleInfo> found;
+  for (const auto& name : fs::directory_iterator(models_dir, ec)) {
+    if (!name.is_directory()) continue;
+    for (const auto& version : fs::directory_iterator(name.path(), ec)) {
+      std::ifstream in(version.path() / kManifestFile);
+      if (!in) continue;
+      const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+      if (m.is_discarded() || !m.is_object()) continue;
+      BundleInfo info;
+      info.name = absl::StrCat(name.path().filename().string(), "/",
+                               version.path().filename().string());
+      info.path = version.path().string();
+      info.domain = m.value("domain", "");
+      if (m.contains("training")) info.training = m["training"];
+      found.push_back(std::move(info));
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const BundleInfo& a, const BundleInfo& b) { return a.name < b.name; });
+  return found;
+}
+
+}  // namespace vts::models

@@ -1,0 +1,64 @@
+// File: bundle.h
+// A model bundle is a folder models/<name>/<version>/ holding manifest.json (domain, architecture,
+// normalization constants, training metadata, the list of tensors with their shapes) and a weights
+// file in a small torch-free binary format: magic "VTSWGT01", tensor count, then per tensor its
+// name, rank, dims and float32 data, and a trailing FNV-1a checksum of everything before it.
+// ReadBundle validates the files (missing, truncated, corrupt, shapes against the manifest) and
+// returns a clear status; interpreting the architecture is the concrete model's job.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace vts::models {
+
+struct Tensor {
+  std::vector<int64_t> shape;
+  std::vector<float> data;  // row-major, product(shape) values
+};
+
+using TensorMap = std::map<std::string, Tensor>;
+
+struct Bundle {
+  std::string path;         // the folder it was read from
+  nlohmann::json manifest;  // parsed manifest.json
+  TensorMap tensors;
+};
+
+inline constexpr char kManifestFile[] = "manifest.json";
+inline constexpr char kWeightsFile[] = "weights.bin";
+
+// Writes `tensors` to a weights file.
+absl::Status WriteWeights(const std::string& file, const TensorMap& tensors);
+// Reads a weights file: NOT_FOUND when missing, DATA_LOSS when truncated or the checksum fails.
+absl::StatusOr<TensorMap> ReadWeights(const std::string& file);
+
+// Writes manifest.json (with a "tensors" entry listing every tensor's shape, added here) and the
+// weights file into `dir`, creating it.
+absl::Status WriteBundle(const std::string& dir, nlohmann::json manifest, const TensorMap& tensors);
+
+// Reads and checks a bundle folder: NOT_FOUND for a missing folder, manifest or weights file;
+// DATA_LOSS for unparsable JSON or a damaged weights file; INVALID_ARGUMENT when the weights do not
+// match the manifest's tensor list (names or shapes) or `expected_domain` (if not empty) differs.
+absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& expected_domain = "");
+
+// Summary of one bundle found under a models directory.
+struct BundleInfo {
+  std::string name;     // "<name>/<version>", relative to the models directory
+  std::string path;     // the folder
+  std::string domain;
+  nlohmann::json training;  // the manifest's training metadata (may be null)
+};
+
+// Lists models_dir/<name>/<version>/manifest.json entries, sorted by name. Folders whose manifest
+// does not parse are skipped (they fail loudly when loaded). NOT_FOUND if models_dir is missing.
+absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir);
+
+}  // namespace vts::models

@@ -1,0 +1,58 @@
+// File: mlp.h
+// Mlp: torch-free inference for the small fully connected networks of the learned observation
+// models. Weights are exported from training in torch's [out, in] layout and stored transposed and
+// zero-padded to a multiple of 8 outputs, so that an AVX2/FMA kernel (picked at run time; a portable
+// loop otherwise) can compute a whole batch of rows with bias and activation fused. Activations are
+// row-major (one sample per row), like StateMatrix. An Mlp is immutable after construction and thread
+// safe; each call brings its own MlpScratch, so steady-state calls do not allocate.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace vts::models {
+
+enum class Activation { kNone, kRelu, kLeakyRelu };  // LeakyReLU slope 0.2 (the CVAE's)
+
+// Ping-pong activation buffers of one forward pass; grows once, then reused.
+struct MlpScratch {
+  std::vector<float> a, b;
+};
+
+class Mlp {
+ public:
+  Mlp() = default;
+
+  // Appends a layer. `weight` is [out, in] row-major (torch's nn.Linear layout), `bias` [out].
+  // INVALID_ARGUMENT when `in` does not match the previous layer's output or sizes disagree.
+  absl::Status AddLayer(const std::vector<float>& weight, const std::vector<float>& bias, int in,
+                        int out, Activation activation);
+
+  int input_dim() const { return layers_.empty() ? 0 : layers_.front().in; }
+  int output_dim() const { return layers_.empty() ? 0 : layers_.back().out; }
+  // Row stride of the output returned by Forward (output_dim rounded up to a multiple of 8).
+  int output_stride() const { return layers_.empty() ? 0 : layers_.back().out_padded; }
+  int num_layers() const { return static_cast<int>(layers_.size()); }
+
+  // Runs `n` rows of `input` (row i at input + i·input_stride, input_dim values) through the net.
+  // Returns the first output row inside `scratch` (stride output_stride()); valid until the next
+  // call with the same scratch.
+  const float* Forward(const float* input, int input_stride, int n, MlpScratch& scratch) const;
+
+  // True when the AVX2/FMA kernel is in use on this CPU.
+  static bool UsesAvx2();
+
+ private:
+  struct Layer {
+    int in = 0, out = 0, out_padded = 0;
+    std::vector<float> wt;    // [in, out_padded] row-major: wt[i·out_padded + o] = W[o, i]
+    std::vector<float> bias;  // [out_padded], zero beyond `out`
+    Activation activation = Activation::kNone;
+  };
+  std::vector<Layer> layers_;
+  int max_width_ = 0;
+};
+
+}  // namespace vts::models

@@ -1,0 +1,286 @@
+#include "core/models/mlp_floor_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "core/domain/floor_positioning.h"
+
+namespace vts::models {
+namespace {
+
+using Json = nlohmann::json;
+
+// Per-thread buffers: models are shared between sessions and threads, and the hot calls must not
+// allocate once the buffers have grown to the largest batch seen.
+struct Scratch {
+  MlpScratch mlp;
+  std::vector<float> input;
+};
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+absl::StatusOr<std::vector<int>> IntList(const Json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() < 2) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " must list ≥ 2 widths"));
+  }
+  std::vector<int> v;
+  for (const Json& x : j[key]) {
+    if (!x.is_number_integer() || x.get<int>() <= 0 || x.get<int>() > 65536) {
+      return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " has a bad width"));
+    }
+    v.push_back(x.get<int>());
+  }
+  return v;
+}
+
+template <int N>
+absl::Status ReadVector(const Json& j, const char* key, Eigen::Matrix<float, N, 1>& out) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != N) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("normalization.", key, " must be an array of ", N, " numbers"));
+  }
+  for (int k = 0; k < N; ++k) {
+    if (!j[key][k].is_number()) {
+      return absl::InvalidArgumentError(absl::StrCat("normalization.", key, " is not numeric"));
+    }
+    out[k] = j[key][k].get<float>();
+  }
+  return absl::OkStatus();
+}
+
+const std::vector<std::pair<const char*, const std::vector<int> FloorArchitecture::*>> kNets = {
+    {"z_obs", &FloorArchitecture::z_obs},   {"z_joint", &FloorArchitecture::z_joint},
+    {"p_obs", &FloorArchitecture::p_obs},   {"p_joint", &FloorArchitecture::p_joint},
+    {"g_dec", &FloorArchitecture::g_dec}};
+
+absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const std::vector<int>& dims,
+                      Activation hidden, Mlp& mlp) {
+  for (size_t i = 0; i + 1 < dims.size(); ++i) {
+    const std::string w = absl::StrCat(net, ".", i, ".weight"), b = absl::StrCat(net, ".", i, ".bias");
+    auto wi = tensors.find(w), bi = tensors.find(b);
+    if (wi == tensors.end() || bi == tensors.end()) {
+      return absl::InvalidArgumentError(absl::StrCat("bundle lacks tensor ", w, " or ", b));
+    }
+    const std::vector<int64_t> ws{dims[i + 1], dims[i]}, bs{dims[i + 1]};
+    if (wi->second.shape != ws || bi->second.shape != bs) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "tensor ", w, " does not have the shape the manifest's architecture implies (", dims[i + 1],
+          "x", dims[i], ")"));
+    }
+    const Activation act = (i + 2 == dims.size()) ? Activation::kNone : hidden;
+    if (absl::Status s = mlp.AddLayer(wi->second.data, bi->second.data, dims[i], dims[i + 1], act);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+FloorArchitecture FloorArchitecture::WithHiddenWidth(int width) {
+  FloorArchitecture a;
+  for (std::vector<int>* v : {&a.z_obs, &a.z_joint, &a.p_obs, &a.p_joint, &a.g_enc, &a.g_dec}) {
+    for (size_t i = 1; i + 1 < v->size(); ++i) (*v)[i] = width;
+  }
+  return a;
+}
+
+absl::Status FloorArchitecture::Validate() const {
+  const auto fail = [](const std::string& what) {
+    return absl::InvalidArgumentError(absl::StrCat("floor architecture: ", what));
+  };
+  if (z_obs.front() != 4 || p_obs.front() != 4) return fail("z_obs and p_obs must take 4 inputs");
+  if (z_joint.front() != z_obs.back() + 2) return fail("z_joint input must be m + 2");
+  if (z_joint.back() != 1) return fail("z_joint must end in 1 output");
+  if (p_joint.front() != p_obs.back() + noise_dim) return fail("p_joint input must be e + noise");
+  if (p_joint.back() != 2) return fail("p_joint must end in 2 outputs");
+  if (g_enc.front() != 6) return fail("g_enc must take [s, o] (6)");
+  if (g_dec.front() != 2 + latent_dim || g_dec.back() != 4) return fail("g_dec must be 2+z → 4");
+  for (const auto* v : {&z_obs, &z_joint, &p_obs, &p_joint, &g_enc, &g_dec}) {
+    if (v->size() < 2) return fail("every net needs at least one layer");
+  }
+  return absl::OkStatus();
+}
+
+Json FloorArchitecture::ToJson() const {
+  return Json{{"type", kFloorArchitectureType}, {"z_obs", z_obs},     {"z_joint", z_joint},
+              {"p_obs", p_obs},                 {"p_joint", p_joint}, {"g_enc", g_enc},
+              {"g_dec", g_dec},                 {"latent_dim", latent_dim},
+              {"noise_dim", noise_dim},         {"hidden_activation", "relu"},
+              {"g_activation", "leaky_relu_0.2"}};
+}
+
+absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
+  if (!j.is_object() || j.value("type", "") != kFloorArchitectureType) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("manifest architecture.type must be '", kFloorArchitectureType, "'"));
+  }
+  FloorArchitecture a;
+  for (const auto& [key, member] : std::vector<std::pair<const char*, std::vector<int> FloorArchitecture::*>>{
+           {"z_obs", &FloorArchitecture::z_obs}, {"z_joint", &FloorArchitecture::z_joint},
+           {"p_obs", &FloorArchitecture::p_obs}, {"p_joint", &FloorArchitecture::p_joint},
+           {"g_enc", &FloorArchitecture::g_enc}, {"g_dec", &FloorArchitecture::g_dec}}) {
+    auto v = IntList(j, key);
+    if (!v.ok()) return v.status();
+    a.*member = *v;
+  }
+  if (!j.contains("latent_dim") || !j["latent_dim"].is_number_integer() ||
+      !j.contains("noise_dim") || !j["noise_dim"].is_number_integer()) {
+    return absl::InvalidArgumentError("manifest architecture needs integer latent_dim, noise_dim");
+  }
+  a.latent_dim = j["latent_dim"].get<int>();
+  a.noise_dim = j["noise_dim"].get<int>();
+  if (absl::Status s = a.Validate(); !s.ok()) return s;
+  return a;
+}
+
+std::vector<std::pair<std::string, std::vector<int64_t>>> FloorArchitecture::InferenceTensors()
+    const {
+  std::vector<std::pair<std::string, std::vector<int64_t>>> out;
+  for (const auto& [net, member] : kNets) {
+    const std::vector<int>& d = this->*member;
+    for (size_t i = 0; i + 1 < d.size(); ++i) {
+      out.push_back({absl::StrCat(net, ".", i, ".weight"), {d[i + 1], d[i]}});
+      out.push_back({absl::StrCat(net, ".", i, ".bias"), {d[i + 1]}});
+    }
+  }
+  out.push_back({"g_log_sigma", {4}});
+  return out;
+}
+
+Json FloorNormalization::ToJson() const {
+  const auto vec = [](const auto& v) { return std::vector<float>(v.data(), v.data() + v.size()); };
+  return Json{{"state_mean", vec(state_mean)}, {"state_scale", vec(state_scale)},
+              {"obs_mean", vec(obs_mean)},     {"obs_scale", vec(obs_scale)}};
+}
+
+absl::StatusOr<FloorNormalization> FloorNormalization::FromJson(const Json& j) {
+  if (!j.is_object()) return absl::InvalidArgumentError("manifest lacks a normalization object");
+  FloorNormalization n;
+  for (absl::Status s : {ReadVector<2>(j, "state_mean", n.state_mean),
+                         ReadVector<2>(j, "state_scale", n.state_scale),
+                         ReadVector<4>(j, "obs_mean", n.obs_mean),
+                         ReadVector<4>(j, "obs_scale", n.obs_scale)}) {
+    if (!s.ok()) return s;
+  }
+  if ((n.state_scale.array() <= 0).any() || (n.obs_scale.array() <= 0).any()) {
+    return absl::InvalidArgumentError("normalization scales must be positive");
+  }
+  return n;
+}
+
+absl::StatusOr<std::unique_ptr<MlpFloorModel>> MlpFloorModel::FromBundle(const Bundle& bundle) {
+  const Json& m = bundle.manifest;
+  if (m.value("domain", "") != "floor") {
+    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " is for domain '",
+                                                   m.value("domain", ""), "', not 'floor'"));
+  }
+  if (!m.contains("architecture")) {
+    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " has no architecture"));
+  }
+  auto arch = FloorArchitecture::FromJson(m["architecture"]);
+  if (!arch.ok()) return arch.status();
+  auto norm = FloorNormalization::FromJson(m.contains("normalization") ? m["normalization"] : Json());
+  if (!norm.ok()) return norm.status();
+  std::unique_ptr<MlpFloorModel> model(new MlpFloorModel());
+  model->arch_ = *arch;
+  model->norm_ = *norm;
+  const TensorMap& t = bundle.tensors;
+  for (absl::Status s : {BuildMlp(t, "z_obs", arch->z_obs, Activation::kRelu, model->z_obs_),
+                         BuildMlp(t, "z_joint", arch->z_joint, Activation::kRelu, model->z_joint_),
+                         BuildMlp(t, "p_obs", arch->p_obs, Activation::kRelu, model->p_obs_),
+                         BuildMlp(t, "p_joint", arch->p_joint, Activation::kRelu, model->p_joint_),
+                         BuildMlp(t, "g_dec", arch->g_dec, Activation::kLeakyRelu, model->g_dec_)}) {
+    if (!s.ok()) return s;
+  }
+  auto sigma = t.find("g_log_sigma");
+  if (sigma == t.end() || sigma->second.shape != std::vector<int64_t>{4}) {
+    return absl::InvalidArgumentError("bundle lacks tensor g_log_sigma of shape [4]");
+  }
+  for (int k = 0; k < 4; ++k) model->g_sigma_[k] = std::exp(sigma->second.data[k]);
+  model->specs_ = {m.value("name", bundle.path), "floor", 2, arch->z_obs.back() + 4, true};
+  return model;
+}
+
+void MlpFloorModel::EncodeNormalized(const float* o_norm, Features& out) const {
+  Scratch& s = ThreadScratch();
+  const int m_dim = z_obs_.output_dim();
+  const float* m = z_obs_.Forward(o_norm, 4, 1, s.mlp);
+  out.resize(m_dim + 4);
+  for (int k = 0; k < m_dim; ++k) out[k] = m[k];
+  for (int k = 0; k < 4; ++k) out[m_dim + k] = o_norm[k];
+}
+
+absl::StatusOr<Features> MlpFloorModel::Encode(const Observation& o) const {
+  if (absl::Status s = domain::FloorPositioning().ValidateObservation(o); !s.ok()) return s;
+  float o_norm[4];
+  for (int k = 0; k < 4; ++k) o_norm[k] = (o.values[k] - norm_.obs_mean[k]) / norm_.obs_scale[k];
+  Features out;
+  EncodeNormalized(o_norm, out);
+  return out;
+}
+
+void MlpFloorModel::Density(const Features& features, const StateMatrix& states,
+                            Eigen::VectorXf& out) const {
+  const int n = static_cast<int>(states.rows());
+  const int m_dim = z_obs_.output_dim(), width = m_dim + 2;
+  out.resize(n);
+  if (n == 0) return;
+  Scratch& s = ThreadScratch();
+  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
+  for (int i = 0; i < n; ++i) {
+    float* row = s.input.data() + static_cast<size_t>(i) * width;
+    for (int k = 0; k < m_dim; ++k) row[k] = features[k];
+    row[m_dim] = (states(i, 0) - norm_.state_mean[0]) / norm_.state_scale[0];
+    row[m_dim + 1] = (states(i, 1) - norm_.state_mean[1]) / norm_.state_scale[1];
+  }
+  const float* logits = z_joint_.Forward(s.input.data(), width, n, s.mlp);
+  const int stride = z_joint_.output_stride();
+  for (int i = 0; i < n; ++i) out[i] = logits[static_cast<size_t>(i) * stride];
+}
+
+void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatrix& out) const {
+  out.resize(n, 2);
+  if (n == 0) return;
+  Scratch& s = ThreadScratch();
+  const int m_dim = z_obs_.output_dim(), e_dim = p_obs_.output_dim();
+  const int width = e_dim + arch_.noise_dim;
+  float o_norm[4];
+  for (int k = 0; k < 4; ++k) o_norm[k] = features[m_dim + k];
+  const float* e = p_obs_.Forward(o_norm, 4, 1, s.mlp);
+  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
+  for (int i = 0; i < n; ++i) {
+    float* row = s.input.data() + static_cast<size_t>(i) * width;
+    std::copy(e, e + e_dim, row);
+    for (int k = 0; k < arch_.noise_dim; ++k) row[e_dim + k] = static_cast<float>(rng.Normal());
+  }
+  const float* y = p_joint_.Forward(s.input.data(), width, n, s.mlp);
+  const int stride = p_joint_.output_stride();
+  using domain::FloorPositioning;
+  for (int i = 0; i < n; ++i) {
+    const float* r = y + static_cast<size_t>(i) * stride;
+    out(i, 0) = std::clamp(r[0] * norm_.state_scale[0] + norm_.state_mean[0], 0.0f,
+                           FloorPositioning::kWidth);
+    out(i, 1) = std::clamp(r[1] * norm_.state_scale[1] + norm_.state_mean[1], 0.0f,
+                           FloorPositioning::kHeight);
+  }
+}
+
+void MlpFloorModel::Generate(StateRow state, Rng& rng, Features& out) const {
+  Scratch& s = ThreadScratch();
+  const int width = 2 + arch_.latent_dim;
+  if (s.input.size() < static_cast<size_t>(width)) s.input.resize(width);
+  s.input[0] = (state[0] - norm_.state_mean[0]) / norm_.state_scale[0];
+  s.input[1] = (state[1] - norm_.state_mean[1]) / norm_.state_scale[1];
+  for (int k = 0; k < arch_.latent_dim; ++k) s.input[2 + k] = static_cast<float>(rng.Normal());
+  const float* mean = g_dec_.Forward(s.input.data(), width, 1, s.mlp);
+  float o_norm[4];
+  for (int k = 0; k < 4; ++k) o_norm[k] = mean[k] + g_sigma_[k] * static_cast<float>(rng.Normal());
+  EncodeNormalized(o_norm, out);
+}
+
+}  // namespace vts::models

@@ -1,0 +1,28 @@
+// File: model_loader.h
+// One entry point for everything that needs an ObservationModel by name (vts-eval's --model, the
+// server's sessions): "oracle" gives the domain's analytic model, anything else is a bundle folder
+// (models/<name>/<version>) read and validated by ReadBundle and built by its architecture type.
+// The result is shared and immutable, so many sessions can use one loaded bundle.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/models/bundle.h"
+#include "core/models/observation_model.h"
+
+namespace vts::models {
+
+// `path_or_oracle`: "oracle" or a bundle folder. `domain`: the DomainSpec::name the caller will use
+// the model with; a bundle for another domain is INVALID_ARGUMENT. Other errors as ReadBundle.
+absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
+    const std::string& path_or_oracle, const std::string& domain = "floor");
+
+// The bundles under `models_dir` (models/<name>/<version>/manifest.json), for list-models.
+inline absl::StatusOr<std::vector<BundleInfo>> ListModels(const std::string& models_dir) {
+  return ListBundles(models_dir);
+}
+
+}  // namespace vts::models
