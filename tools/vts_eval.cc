@@ -14,11 +14,13 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "core/domain/domain_factory.h"
+#include "core/domain/light_dark.h"
 #include "core/eval/local_controller.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 #include "core/models/model_loader.h"
 #include "core/util/progress_bar.h"
+#include "core/util/status_macros.h"
 
 ABSL_FLAG(std::string, domain, "floor", "domain: floor, lightdark or lightdark-occlusion");
 ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
@@ -32,6 +34,8 @@ ABSL_FLAG(int, jobs, 1, "episodes run in parallel (plan times are per core only 
 ABSL_FLAG(std::string, json, "", "write the JSON report here");
 ABSL_FLAG(std::string, render, "", "write PNG pictures of the first --render_episodes episodes here");
 ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
+ABSL_FLAG(bool, spurious_traps, false,
+          "Light-Dark: two extra 0.5x0.5 traps per episode, told to the planner (spec §2)");
 
 namespace {
 
@@ -72,23 +76,36 @@ absl::Status Run() {
   std::mutex mutex;
   absl::Status first_error;
   ProgressBar progress("eval", episodes);
-  auto worker = [&] {
-    auto agent = agent::Agent::Create(domain, model, options);
-    if (!agent.ok()) {
-      std::lock_guard<std::mutex> lock(mutex);
-      first_error.Update(agent.status());
-      return;
+  const bool spurious_traps = absl::GetFlag(FLAGS_spurious_traps);
+  if (spurious_traps && domain->spec().name != "lightdark") {
+    return absl::InvalidArgumentError("--spurious_traps applies to the Light-Dark domains only");
+  }
+  // The domain an episode is played in: with spurious traps, redrawn from the episode's seed.
+  auto episode_domain = [&](int e) -> absl::StatusOr<std::shared_ptr<const domain::Domain>> {
+    if (!spurious_traps) return domain;
+    Rng rng(eval::SeedsForEpisode(seed, e).environment ^ 0x7472617073ull);
+    domain::TaskOverrides overrides;
+    for (const domain::Rect& r : domain::LightDarkTask::SampleSpuriousTraps(rng)) {
+      overrides.extra_traps.push_back(
+          domain::Region{r.x, r.y, 0.0f, r.width, r.height});
     }
-    eval::LocalController controller(std::move(*agent));
+    VTS_ASSIGN_OR_RETURN(auto made, domain::MakeDomain(domain_name, overrides));
+    return std::shared_ptr<const domain::Domain>(std::move(made));
+  };
+  auto run_episode = [&](int e) -> absl::Status {
+    VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> world, episode_domain(e));
+    VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
+                         agent::Agent::Create(world, model, options));
+    eval::LocalController controller(std::move(agent));
+    eval::EpisodeTrace trace;
+    const bool render = e < render_episodes;
+    VTS_ASSIGN_OR_RETURN(results[e],
+                         eval::RunEpisode(*world, controller, seed, e, render ? &trace : nullptr));
+    return render ? eval::RenderEpisode(*world, trace, e, render_dir) : absl::OkStatus();
+  };
+  auto worker = [&] {
     for (int e = next++; e < episodes; e = next++) {
-      eval::EpisodeTrace trace;
-      const bool render = e < render_episodes;
-      auto result = eval::RunEpisode(*domain, controller, seed, e, render ? &trace : nullptr);
-      absl::Status status = result.status();
-      if (result.ok()) {
-        results[e] = std::move(*result);
-        if (render) status = eval::RenderEpisode(*domain, trace, e, render_dir);
-      }
+      const absl::Status status = run_episode(e);
       std::lock_guard<std::mutex> lock(mutex);
       first_error.Update(status);
       progress.Update(++done);
