@@ -25,6 +25,19 @@ bool NormalizeLogWeights(Eigen::VectorXf& w) {
   return true;
 }
 
+int SampleByWeight(const Eigen::VectorXf& weights, Rng& rng) {
+  double u = rng.Uniform();
+  const int n = static_cast<int>(weights.size());
+  for (int i = 0; i < n; ++i) {
+    u -= weights[i];
+    if (u < 0.0) return i;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    if (weights[i] > 0.0f) return i;
+  }
+  return n - 1;
+}
+
 void SystematicResample(const StateMatrix& states, const Eigen::VectorXf& weights, Rng& rng,
                         Eigen::Ref<StateMatrix> out) {
   const int n = static_cast<int>(out.rows());

@@ -6,6 +6,8 @@
 // arguments of the concrete domain (see domain_factory.h), never globals.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,15 @@ struct EnvStep {
   bool reached_goal = false;
   bool blocked = false;  // the move collided and the state did not change
 };
+
+// The "uncertainty collapses now" leaf value shared by the domains' RolloutValue: `steps` shaped
+// steps of -1 each, then the goal reward, counted in proportion to the belief's `agreement`
+// (in [-1, 1]) with the particle the walk was planned for.
+inline double CollapsedRolloutValue(double steps, double discount, double agreement,
+                                    double goal_reward = 100.0) {
+  const double discount_n = std::pow(discount, std::max(0.0, steps));
+  return -(1.0 - discount_n) / (1.0 - discount) + discount_n * goal_reward * agreement;
+}
 
 class Domain {
  public:

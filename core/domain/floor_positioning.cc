@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "core/belief/particle_belief.h"
 
 namespace vts::domain {
 namespace {
@@ -128,15 +129,7 @@ Observation FloorPositioning::Sense(StateRow state, Rng& rng) const {
 double FloorPositioning::RolloutValue(const ParticleSet& belief, Rng& rng) const {
   // "Uncertainty collapses now": one particle, drawn by weight, stands for the truth; walk straight
   // to its goal, and the goal reward counts in proportion to how much of the belief agrees.
-  double u = rng.Uniform();
-  int pick = belief.size() - 1;
-  for (int i = 0; i < belief.size(); ++i) {
-    u -= belief.weights[i];
-    if (u < 0.0) {
-      pick = i;
-      break;
-    }
-  }
+  const int pick = belief::SampleByWeight(belief.weights, rng);
   const float px = belief.states(pick, 0), py = belief.states(pick, 1);
   const bool upper = IsUpperFloor(py);
   const Disc& goal = GoalFor(py);
@@ -147,9 +140,7 @@ double FloorPositioning::RolloutValue(const ParticleSet& belief, Rng& rng) const
     if (IsUpperFloor(belief.states(i, 1)) == upper) same_floor += belief.weights[i];
   }
   const double agreement = same_floor - (1.0 - same_floor);
-  const double gamma = spec_.discount;
-  const double gamma_n = std::pow(gamma, steps);
-  return -(1.0 - gamma_n) / (1.0 - gamma) + gamma_n * 100.0 * agreement;
+  return CollapsedRolloutValue(steps, spec_.discount, agreement);
 }
 
 bool FloorPositioning::IsTerminal(StateRow state) const {

@@ -11,6 +11,7 @@
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
+#include "core/belief/particle_belief.h"
 
 namespace vts::domain {
 namespace {
@@ -190,15 +191,7 @@ Observation LightDark::Sense(StateRow state, Rng& rng) const {
 double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
   // "Uncertainty collapses now": one particle, drawn by weight, stands for the truth and walks to
   // the goal; the goal reward counts in proportion to how much of the belief agrees with it.
-  double u = rng.Uniform();
-  int pick = belief.size() - 1;
-  for (int i = 0; i < belief.size(); ++i) {
-    u -= belief.weights[i];
-    if (u < 0.0) {
-      pick = i;
-      break;
-    }
-  }
+  const int pick = belief::SampleByWeight(belief.weights, rng);
   const float px = belief.states(pick, 0), py = belief.states(pick, 1);
   const Rect& g = task_.goal;
   // Steps to the goal rectangle: a diagonal move covers kStep on both axes, so the count is the
@@ -214,9 +207,7 @@ double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
     if (std::fabs(belief.states(i, 0) - px) <= kAgreementRadius) near += belief.weights[i];
   }
   const double agreement = near - (1.0 - near);
-  const double gamma = spec_.discount;
-  const double gamma_n = std::pow(gamma, std::max(0.0, steps));
-  return -(1.0 - gamma_n) / (1.0 - gamma) + gamma_n * 100.0 * agreement;
+  return CollapsedRolloutValue(steps, spec_.discount, agreement);
 }
 
 bool LightDark::IsTerminal(StateRow state) const { return task_.goal.Contains(state[0], state[1]); }

@@ -9,23 +9,6 @@
 #include "core/belief/particle_belief.h"
 
 namespace vts::planner {
-namespace {
-
-int SampleIndex(const Eigen::VectorXf& weights, Rng& rng) {
-  double u = rng.Uniform();
-  const int n = static_cast<int>(weights.size());
-  for (int i = 0; i < n; ++i) {
-    u -= weights[i];
-    if (u < 0.0) return i;
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    if (weights[i] > 0.0f) return i;
-  }
-  return n - 1;
-}
-
-}  // namespace
-
 PftDpwPlanner::PftDpwPlanner(const domain::Domain& domain, const models::ObservationModel& model,
                              PlannerOptions options)
     : domain_(domain), model_(model), options_(options) {}
@@ -181,7 +164,7 @@ int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rn
   if (terminal) return child;
   ws.weights /= alive;
 
-  const int observed = SampleIndex(ws.weights, rng);
+  const int observed = belief::SampleByWeight(ws.weights, rng);
   model_.Generate(ws.moved.row(observed), rng, ws.imagined);
   model_.Density(ws.imagined, ws.moved, ws.scores);
   Eigen::VectorXf& log_weights = ws.node_view.weights;
