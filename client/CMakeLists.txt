@@ -1,0 +1,22 @@
+# client/: RemoteController (an eval::Controller over gRPC) and the binaries vts-client
+# (evaluation against a server), vts-loadgen (perf_analyzer-style load) and vts-health (health
+# probe for Docker and scripts). Python example and stubs: client/python, build/python.
+find_package(Protobuf REQUIRED)
+find_package(gRPC REQUIRED)
+
+add_library(vts_client remote_controller.cc)
+target_link_libraries(vts_client PUBLIC vts_eval vts_service_convert vts_proto gRPC::grpc++
+  PRIVATE vts_warnings)
+
+add_executable(vts-client vts_client.cc)
+target_link_libraries(vts-client PRIVATE vts_client vts_warnings absl::flags absl::flags_parse
+  absl::str_format)
+
+add_executable(vts-loadgen vts_loadgen.cc)
+# server/metrics.cc only for StatusCodeName; linking vts_server keeps one definition of the names.
+target_link_libraries(vts-loadgen PRIVATE vts_client vts_server vts_warnings absl::flags
+  absl::flags_parse absl::str_format Threads::Threads)
+
+add_executable(vts-health vts_health.cc)
+target_link_libraries(vts-health PRIVATE vts_proto gRPC::grpc++ vts_warnings absl::flags
+  absl::flags_parse)

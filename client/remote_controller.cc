@@ -1,0 +1,77 @@
+// File: remote_controller.cc
+// Errors come back as absl::Status through the shared code table, so a remote failure reads like
+// the same failure in-process (INVALID_ARGUMENT stays INVALID_ARGUMENT).
+#include "client/remote_controller.h"
+
+#include <grpcpp/grpcpp.h>
+
+#include "server/proto_convert.h"
+#include "server/status_convert.h"
+
+namespace vts::client {
+
+RemoteController::RemoteController(std::shared_ptr<v1::PlannerService::StubInterface> stub,
+                                   RemoteOptions options)
+    : stub_(std::move(stub)), options_(std::move(options)) {}
+
+RemoteController::~RemoteController() {
+  if (session_id_.empty()) return;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  v1::CloseSessionRequest req;
+  req.set_session_id(session_id_);
+  v1::CloseSessionResponse resp;
+  stub_->CloseSession(&ctx, req, &resp).ok();  // best effort: the server expires it otherwise
+}
+
+absl::Status RemoteController::Reset(uint64_t seed) {
+  grpc::ClientContext ctx;
+  v1::ResetRequest req;
+  req.set_model(options_.model);
+  req.set_seed(seed);
+  *req.mutable_settings() = options_.settings;
+  *req.mutable_task() = options_.task;
+  req.set_session_id(session_id_);
+  v1::ResetResponse resp;
+  const grpc::Status status = stub_->Reset(&ctx, req, &resp);
+  if (!status.ok()) return server::ToAbslStatus(status);
+  session_id_ = resp.session_id();
+  return absl::OkStatus();
+}
+
+absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> executed_action,
+                                                        const Observation& observation) {
+  grpc::ClientContext ctx;
+  if (options_.deadline.count() > 0) {
+    ctx.set_deadline(std::chrono::system_clock::now() + options_.deadline);
+  }
+  v1::ObserveAndPlanRequest req;
+  req.set_session_id(session_id_);
+  if (executed_action.has_value()) req.set_executed_action(*executed_action);
+  server::ObservationToProto(observation, req.mutable_observation());
+  v1::ObserveAndPlanResponse resp;
+  const auto start = std::chrono::steady_clock::now();
+  const grpc::Status status = stub_->ObserveAndPlan(&ctx, req, &resp);
+  round_trip_ms_.push_back(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  if (!status.ok()) return server::ToAbslStatus(status);
+  eval::Decision decision;
+  decision.plan = server::PlanFromProto(resp.plan());
+  decision.action = resp.plan().action();
+  decision.plan_ms = resp.observe().update_ms() + resp.plan().diagnostics().elapsed_ms();
+  const auto& mean = resp.observe().belief_mean();
+  decision.belief_mean = Eigen::Map<const Eigen::RowVectorXf>(mean.data(), mean.size());
+  return decision;
+}
+
+absl::StatusOr<ParticleSet> RemoteController::Belief() {
+  grpc::ClientContext ctx;
+  v1::GetBeliefRequest req;
+  req.set_session_id(session_id_);
+  v1::GetBeliefResponse resp;
+  const grpc::Status status = stub_->GetBelief(&ctx, req, &resp);
+  if (!status.ok()) return server::ToAbslStatus(status);
+  return server::BeliefFromProto(resp);
+}
+
+}  // namespace vts::client

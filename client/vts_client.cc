@@ -1,0 +1,143 @@
+// vts-client: runs N evaluation episodes with the environment simulated here and every decision
+// made by a vts-server session (exactly as a robot would use the service). Same episode loop, table
+// and JSON as vts-eval, so per-episode outcomes match an in-process run with the same --seed; adds
+// the round-trip time and the service overhead (round-trip p50 minus server planning time p50).
+//
+//   vts-client --server 127.0.0.1:50051 --model floor/oracle --episodes 20 --concurrency 2 --json
+//   r.json
+#include <grpcpp/grpcpp.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/latency_stats.h"
+#include "client/remote_controller.h"
+#include "core/domain/domain_factory.h"
+#include "core/eval/render.h"
+#include "core/eval/report.h"
+
+ABSL_FLAG(std::string, server, "127.0.0.1:50051", "vts-server address");
+ABSL_FLAG(std::string, domain, "floor", "domain simulated on the client: floor");
+ABSL_FLAG(std::string, model, "oracle",
+          "model name on the server ('oracle' means <domain>/oracle)");
+ABSL_FLAG(int, episodes, 10, "number of episodes");
+ABSL_FLAG(int, concurrency, 1, "episodes run in parallel, one session each");
+ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it as in vts-eval");
+ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
+ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
+ABSL_FLAG(double, deadline_ms, 0, "gRPC deadline per decision in ms (0: none)");
+ABSL_FLAG(std::string, json, "", "write the JSON report here");
+ABSL_FLAG(std::string, render, "",
+          "write PNG pictures of the first --render_episodes episodes here");
+ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
+
+namespace {
+
+absl::Status Run() {
+  using namespace vts;
+  const std::string domain_name = absl::GetFlag(FLAGS_domain);
+  auto domain_or = domain::MakeDomain(domain_name);
+  if (!domain_or.ok()) return domain_or.status();
+  std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
+  client::RemoteOptions remote;
+  remote.model = absl::GetFlag(FLAGS_model);
+  if (remote.model == "oracle") remote.model = domain_name + "/oracle";
+  remote.settings.set_queries(absl::GetFlag(FLAGS_queries));
+  remote.settings.set_time_budget_ms(absl::GetFlag(FLAGS_time_budget_ms));
+  remote.deadline =
+      std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_deadline_ms)));
+
+  const int episodes = absl::GetFlag(FLAGS_episodes);
+  if (episodes < 1) return absl::InvalidArgumentError("--episodes must be at least 1");
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  const int jobs = std::max(1, std::min(absl::GetFlag(FLAGS_concurrency), episodes));
+  const std::string render_dir = absl::GetFlag(FLAGS_render);
+  const int render_episodes = render_dir.empty() ? 0 : absl::GetFlag(FLAGS_render_episodes);
+  std::shared_ptr<v1::PlannerService::StubInterface> stub = v1::PlannerService::NewStub(
+      grpc::CreateChannel(absl::GetFlag(FLAGS_server), grpc::InsecureChannelCredentials()));
+
+  std::vector<eval::EpisodeResult> results(episodes);
+  std::vector<double> round_trips;
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  absl::Status first_error;
+  auto worker = [&] {
+    client::RemoteController controller(stub, remote);
+    for (int e = next++; e < episodes; e = next++) {
+      eval::EpisodeTrace trace;
+      const bool render = e < render_episodes;
+      auto result = eval::RunEpisode(*domain, controller, seed, e, render ? &trace : nullptr);
+      absl::Status status = result.status();
+      if (result.ok()) {
+        results[e] = std::move(*result);
+        if (render) status = eval::RenderEpisode(*domain, trace, e, render_dir);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      first_error.Update(status);
+      if (!status.ok()) break;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    round_trips.insert(round_trips.end(), controller.round_trip_ms().begin(),
+                       controller.round_trip_ms().end());
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (!first_error.ok()) return first_error;
+
+  const eval::Summary summary = eval::Summarize(results);
+  const double rtt_p50 = client::Percentile(round_trips, 50);
+  const double overhead = rtt_p50 - summary.plan_ms_p50;
+  std::cout << eval::FormatTable(absl::StrCat(domain_name, " vts/", remote.model, " (remote)"),
+                                 summary);
+  std::cout << absl::StrFormat(
+      "round trip ms: p50 %.3f  p90 %.3f  p99 %.3f   server plan ms p50 %.3f   service overhead "
+      "p50 %.3f ms\n",
+      rtt_p50, client::Percentile(round_trips, 90), client::Percentile(round_trips, 99),
+      summary.plan_ms_p50, overhead);
+  const std::string json_path = absl::GetFlag(FLAGS_json);
+  if (!json_path.empty()) {
+    nlohmann::json config = {{"domain", domain_name},
+                             {"model", remote.model},
+                             {"planner", "vts"},
+                             {"seed", seed},
+                             {"queries", absl::GetFlag(FLAGS_queries)},
+                             {"time_budget_ms", absl::GetFlag(FLAGS_time_budget_ms)},
+                             {"server", absl::GetFlag(FLAGS_server)},
+                             {"jobs", jobs},
+                             {"runner", "vts-client"}};
+    nlohmann::json report = eval::ToJson(summary, results, config);
+    report["service"] = {{"round_trip_ms_p50", rtt_p50},
+                         {"round_trip_ms_p90", client::Percentile(round_trips, 90)},
+                         {"round_trip_ms_p99", client::Percentile(round_trips, 99)},
+                         {"server_plan_ms_p50", summary.plan_ms_p50},
+                         {"overhead_ms_p50", overhead},
+                         {"decisions", round_trips.size()}};
+    std::ofstream out(json_path);
+    out << report.dump(2) << "\n";
+    if (!out) return absl::InternalError(absl::StrCat("failed to write '", json_path, "'"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("Evaluates a remote VTS planning service over N episodes.");
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = Run();
+  if (!status.ok()) {
+    std::fprintf(stderr, "vts-client: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}

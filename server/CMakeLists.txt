@@ -1,0 +1,30 @@
+# vts_server: the planning service (handlers, session store, worker pool, metrics) as a library, so
+# tests run it in-process; vts-server is its main(). vts_service_convert (proto <-> core, status
+# table) is shared with client/.
+find_package(prometheus-cpp REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC REQUIRED)
+
+add_library(vts_service_convert proto_convert.cc)
+target_link_libraries(vts_service_convert
+  PUBLIC vts_core vts_proto opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE vts_warnings)
+
+add_library(vts_server
+  grpc_server.cc
+  metrics.cc
+  model_registry.cc
+  planning_service.cc
+  session_ops.cc
+  session_store.cc
+  worker_pool.cc
+)
+target_link_libraries(vts_server
+  PUBLIC vts_service_convert vts_models vts_proto gRPC::grpc++ gRPC::grpc++_reflection
+         prometheus-cpp::core
+         Threads::Threads
+  PRIVATE vts_warnings absl::str_format)
+
+add_executable(vts-server main.cc)
+target_link_libraries(vts-server PRIVATE vts_server prometheus-cpp::pull vts_warnings
+  absl::flags absl::flags_parse absl::flags_reflection)

@@ -1,0 +1,166 @@
+// File: main.cc
+// vts-server: hosts planning sessions over gRPC. Flags → ServiceOptions; starts the server with
+// health (NOT_SERVING) and optional reflection, loads and warms every model, turns SERVING, and on
+// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions, in-flight calls finish within
+// --drain_timeout_s, exit 0.
+//
+//   vts-server --listen 127.0.0.1:50051 --models models --metrics_port 9464
+#include <prometheus/exposer.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/reflection.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "server/grpc_server.h"
+#include "server/planning_service.h"
+
+ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "host:port to serve gRPC on (port 0: any)");
+ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<version>/)");
+ABSL_FLAG(std::string, config, "",
+          "JSON object of flag values (e.g. {\"workers\": 4}); applied after the command line");
+ABSL_FLAG(int, metrics_port, 0, "Prometheus metrics HTTP port on the --listen host (0: off)");
+ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
+ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
+ABSL_FLAG(int, workers, 2, "planning worker threads");
+ABSL_FLAG(int, queue_capacity, 64, "queued requests beyond which calls get RESOURCE_EXHAUSTED");
+ABSL_FLAG(double, drain_timeout_s, 10, "on SIGTERM, time in-flight calls get to finish");
+ABSL_FLAG(bool, reflection, false, "enable gRPC server reflection");
+ABSL_FLAG(int, max_message_mb, 4, "maximum gRPC message size in MiB");
+ABSL_FLAG(bool, log_requests, true, "one JSON line per request on stderr");
+ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
+
+namespace {
+
+absl::Status ApplyConfigFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("--config: cannot read '", path, "'"));
+  const nlohmann::json config = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!config.is_object()) {
+    return absl::InvalidArgumentError(absl::StrCat("--config: '", path, "' is not a JSON object"));
+  }
+  for (const auto& [key, value] : config.items()) {
+    absl::CommandLineFlag* flag = absl::FindCommandLineFlag(key);
+    if (flag == nullptr || key == "config") {
+      return absl::InvalidArgumentError(absl::StrCat("--config: unknown key '", key, "'"));
+    }
+    std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+    std::string error;
+    if (!flag->ParseFrom(text, &error)) {
+      return absl::InvalidArgumentError(absl::StrCat("--config: ", key, ": ", error));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string HostOf(const std::string& address) {
+  const size_t colon = address.rfind(':');
+  return colon == std::string::npos ? address : address.substr(0, colon);
+}
+
+void Log(const std::string& event, const std::string& detail) {
+  std::fprintf(stderr, "{\"event\":\"%s\",\"detail\":\"%s\"}\n", event.c_str(), detail.c_str());
+}
+
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  return set;
+}
+
+absl::Status Run() {
+  const sigset_t stop_signals = StopSignals();
+  using namespace vts::server;
+  if (!absl::GetFlag(FLAGS_config).empty()) {
+    if (absl::Status st = ApplyConfigFile(absl::GetFlag(FLAGS_config)); !st.ok()) return st;
+  }
+
+  ServiceOptions options;
+  options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  options.idle_timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_idle_timeout_s) * 1000));
+  options.workers = absl::GetFlag(FLAGS_workers);
+  options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
+  options.log_requests = absl::GetFlag(FLAGS_log_requests);
+  if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
+    return absl::InvalidArgumentError(
+        "--max_sessions, --workers and --queue_capacity must be >= 1");
+  }
+  auto service = std::make_unique<PlanningService>(options);
+
+  GrpcServerOptions grpc_options;
+  grpc_options.address = absl::GetFlag(FLAGS_listen);
+  grpc_options.reflection = absl::GetFlag(FLAGS_reflection);
+  grpc_options.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) << 20;
+  absl::StatusOr<RunningServer> running = StartGrpcServer(grpc_options, service.get());
+  if (!running.ok()) return running.status();
+  Log("listening", absl::StrCat(HostOf(grpc_options.address), ":", running->port));
+  if (!absl::GetFlag(FLAGS_port_file).empty()) {
+    const std::string path = absl::GetFlag(FLAGS_port_file);
+    std::ofstream(path + ".tmp") << running->port << "\n";
+    std::rename((path + ".tmp").c_str(), path.c_str());  // readers never see a partial file
+  }
+
+  std::unique_ptr<prometheus::Exposer> exposer;
+  if (const int port = absl::GetFlag(FLAGS_metrics_port); port > 0) {
+    const std::string address = absl::StrCat(HostOf(grpc_options.address), ":", port);
+    try {  // prometheus-cpp reports a failed bind only by exception
+      exposer = std::make_unique<prometheus::Exposer>(address);
+    } catch (const std::exception& e) {
+      return absl::UnavailableError(absl::StrCat("--metrics_port: ", e.what()));
+    }
+    exposer->RegisterCollectable(service->metrics().registry());
+    Log("metrics", address);
+  }
+
+  const auto load_start = std::chrono::steady_clock::now();
+  if (absl::Status st = service->LoadModels(ListModelSources(absl::GetFlag(FLAGS_models)));
+      !st.ok()) {
+    running->server->Shutdown();
+    return st;
+  }
+  running->SetServing(true);
+  Log("serving",
+      absl::StrCat(
+          "models warmed in ",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
+          " s"));
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  Log("draining", absl::StrCat("signal ", signal_number));
+  running->SetServing(false);
+  service->StartDraining();
+  const auto drain =
+      std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_drain_timeout_s) * 1000));
+  running->server->Shutdown(std::chrono::system_clock::now() + drain);
+  service->Shutdown();
+  running->server->Wait();
+  Log("stopped", "drained");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Block the stop signals before any thread exists (gRPC's included): they inherit the mask, and
+  // only the sigwait in Run() receives SIGTERM.
+  const sigset_t stop_signals = StopSignals();
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  absl::SetProgramUsageMessage("Hosts VTS planning sessions over gRPC.");
+  absl::ParseCommandLine(argc, argv);
+  if (absl::Status st = Run(); !st.ok()) {
+    std::fprintf(stderr, "vts-server: %s\n", st.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,98 @@
+// File: metrics.cc
+// Buckets span 50 µs to 10 s: a Floor decision with the oracle takes about a millisecond, a learned
+// model's or a time-budgeted one up to seconds.
+#include "server/metrics.h"
+
+namespace vts::server {
+namespace {
+
+prometheus::Histogram::BucketBoundaries LatencyBuckets() {
+  return {5e-5, 1e-4, 2.5e-4, 5e-4, 1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2,
+          5e-2, 0.1,  0.25,   0.5,  1,    2.5,    5,    10};
+}
+
+prometheus::Histogram* Stage(prometheus::Registry& registry, const std::string& name,
+                             const std::string& help) {
+  return &prometheus::BuildHistogram().Name(name).Help(help).Register(registry).Add(
+      {}, LatencyBuckets());
+}
+
+}  // namespace
+
+ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  requests_ = &prometheus::BuildCounter()
+                   .Name("vts_requests_total")
+                   .Help("RPCs answered, by method and status code")
+                   .Register(*registry_);
+  latency_ = &prometheus::BuildHistogram()
+                  .Name("vts_request_latency_seconds")
+                  .Help("Server-side RPC latency, from handler entry to Finish")
+                  .Register(*registry_);
+  queue_wait_ = Stage(*registry_, "vts_queue_wait_seconds", "Time a request waited for a worker");
+  belief_update_ = Stage(*registry_, "vts_belief_update_seconds", "Particle filter update time");
+  tree_search_ = Stage(*registry_, "vts_tree_search_seconds", "PFT-DPW search time per decision");
+  active_ = &prometheus::BuildGauge()
+                 .Name("vts_sessions_active")
+                 .Help("Live sessions")
+                 .Register(*registry_)
+                 .Add({});
+  expired_ = &prometheus::BuildCounter()
+                  .Name("vts_sessions_expired_total")
+                  .Help("Sessions removed after the idle timeout")
+                  .Register(*registry_)
+                  .Add({});
+  rejected_ = &prometheus::BuildCounter()
+                   .Name("vts_sessions_rejected_total")
+                   .Help("Session creations refused at the session cap")
+                   .Register(*registry_)
+                   .Add({});
+}
+
+void ServiceMetrics::CountRequest(const std::string& method, grpc::StatusCode code,
+                                  double seconds) {
+  requests_->Add({{"method", method}, {"code", StatusCodeName(code)}}).Increment();
+  latency_->Add({{"method", method}}, LatencyBuckets()).Observe(seconds);
+}
+
+const char* StatusCodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return "OK";
+    case grpc::StatusCode::CANCELLED:
+      return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN:
+      return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND:
+      return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED:
+      return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL:
+      return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE:
+      return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS:
+      return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "UNAUTHENTICATED";
+    default:
+      return "INTERNAL";
+  }
+}
+
+}  // namespace vts::server

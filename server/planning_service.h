@@ -1,0 +1,88 @@
+// File: planning_service.h
+// PlanningService: the vts.v1.PlannerService on gRPC's callback API. Handlers only convert and
+// validate, look up the session and hand the work to the WorkerPool (or finish RESOURCE_EXHAUSTED
+// when its queue is full); workers lock the session, build a StopCondition from the client
+// deadline, the time budget and cancellation, call the Agent, convert and Finish. Nothing here
+// plans or touches particles: that is core/agent. Status codes: shared/spec/SERVICE.md.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "server/metrics.h"
+#include "server/model_registry.h"
+#include "server/session_store.h"
+#include "server/worker_pool.h"
+#include "vts/v1/planner.grpc.pb.h"
+
+namespace vts::server {
+
+struct ServiceOptions {
+  int max_sessions = 1000;
+  std::chrono::milliseconds idle_timeout{std::chrono::minutes(10)};
+  int workers = 2;
+  int queue_capacity = 64;
+  bool log_requests = true;  // one structured line per request on stderr
+};
+
+class Call;
+
+class PlanningService final : public v1::PlannerService::CallbackService {
+ public:
+  explicit PlanningService(ServiceOptions options);
+  ~PlanningService() override;
+
+  // Loads and warms every source, then accepts sessions. Until it returns OK every session RPC is
+  // UNAVAILABLE. Call once.
+  absl::Status LoadModels(const std::vector<ModelSource>& sources);
+  bool ready() const { return ready_.load(std::memory_order_acquire); }
+  // New sessions are refused (UNAVAILABLE) from now on; existing ones keep being served.
+  void StartDraining() { draining_ = true; }
+  // Finishes queued work and stops the workers; call after grpc::Server::Shutdown.
+  void Shutdown() { pool_.Shutdown(); }
+
+  ServiceMetrics& metrics() { return metrics_; }
+  SessionStore& sessions() { return store_; }
+
+  grpc::ServerUnaryReactor* Reset(grpc::CallbackServerContext* ctx, const v1::ResetRequest* req,
+                                  v1::ResetResponse* resp) override;
+  grpc::ServerUnaryReactor* Observe(grpc::CallbackServerContext* ctx, const v1::ObserveRequest* req,
+                                    v1::ObserveResponse* resp) override;
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* ctx, const v1::PlanRequest* req,
+                                 v1::PlanResponse* resp) override;
+  grpc::ServerUnaryReactor* ObserveAndPlan(grpc::CallbackServerContext* ctx,
+                                           const v1::ObserveAndPlanRequest* req,
+                                           v1::ObserveAndPlanResponse* resp) override;
+  grpc::ServerUnaryReactor* CloseSession(grpc::CallbackServerContext* ctx,
+                                         const v1::CloseSessionRequest* req,
+                                         v1::CloseSessionResponse* resp) override;
+  grpc::ServerUnaryReactor* GetBelief(grpc::CallbackServerContext* ctx,
+                                      const v1::GetBeliefRequest* req,
+                                      v1::GetBeliefResponse* resp) override;
+  grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* ctx,
+                                       const v1::ListModelsRequest* req,
+                                       v1::ListModelsResponse* resp) override;
+
+ private:
+  friend class Call;
+  absl::Status CheckReady() const;
+  absl::StatusOr<std::shared_ptr<Session>> Lookup(const std::string& id);
+  // Queues `work` (run on a worker, returning the call's final status) or finishes the call with
+  // RESOURCE_EXHAUSTED at once.
+  void Submit(
+      Call* call,
+      std::function<absl::Status(planner::PlannerWorkspace&, std::chrono::microseconds)> work);
+
+  ServiceOptions options_;
+  ServiceMetrics metrics_;
+  ModelRegistry registry_;  // immutable once ready_
+  SessionStore store_;
+  WorkerPool pool_;
+  std::atomic<bool> ready_{false};
+  std::atomic<bool> draining_{false};
+};
+
+}  // namespace vts::server

@@ -1,0 +1,272 @@
+// File: proto_convert.cc
+// Proto <-> core conversions with field-path validation errors. Image decoding uses OpenCV
+// (imdecode returns BGR; the core wants RGB). Numbers are range-checked here only where a bad
+// value could not be represented in core types (NaN durations); the rest is
+// PlannerOptions::Validate.
+#include "server/proto_convert.h"
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "core/util/status_macros.h"
+
+namespace vts::server {
+namespace {
+
+absl::Status Invalid(const std::string& field, const std::string& what) {
+  return absl::InvalidArgumentError(absl::StrCat(field, ": ", what));
+}
+
+constexpr int64_t kMaxImageSide = 4096;
+
+absl::StatusOr<Observation> ImageFromProto(const v1::Image& image, const std::string& field) {
+  Observation o;
+  if (image.encoding() == v1::Image::RAW_RGB8) {
+    if (image.height() <= 0 || image.width() <= 0 || image.channels() != 3 ||
+        image.height() > kMaxImageSide || image.width() > kMaxImageSide) {
+      return Invalid(field, absl::StrCat("raw RGB8 image needs 1..", kMaxImageSide,
+                                         " rows and columns and 3 channels, got ", image.height(),
+                                         "x", image.width(), "x", image.channels()));
+    }
+    const int64_t expected = int64_t{image.height()} * image.width() * 3;
+    if (static_cast<int64_t>(image.data().size()) != expected) {
+      return Invalid(field + ".data",
+                     absl::StrCat("has ", image.data().size(), " bytes; a ", image.height(), "x",
+                                  image.width(), "x3 image needs ", expected));
+    }
+    o.pixels.assign(image.data().begin(), image.data().end());
+    o.height = image.height();
+    o.width = image.width();
+    o.channels = 3;
+    return o;
+  }
+  if (image.encoding() != v1::Image::PNG && image.encoding() != v1::Image::JPEG) {
+    return Invalid(field + ".encoding", absl::StrCat("unknown value ", image.encoding()));
+  }
+  if (image.data().empty()) return Invalid(field + ".data", "is empty");
+  const cv::Mat bytes(1, static_cast<int>(image.data().size()), CV_8UC1,
+                      const_cast<char*>(image.data().data()));
+  cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    return Invalid(field + ".data",
+                   absl::StrCat("is not a decodable ", v1::Image::Encoding_Name(image.encoding()),
+                                " image (", image.data().size(), " bytes)"));
+  }
+  if ((image.height() != 0 && image.height() != bgr.rows) ||
+      (image.width() != 0 && image.width() != bgr.cols)) {
+    return Invalid(field, absl::StrCat("declared shape ", image.height(), "x", image.width(),
+                                       " but the image decodes to ", bgr.rows, "x", bgr.cols));
+  }
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  o.height = rgb.rows;
+  o.width = rgb.cols;
+  o.channels = 3;
+  o.pixels.resize(static_cast<size_t>(rgb.rows) * rgb.cols * 3);
+  for (int r = 0; r < rgb.rows; ++r) {
+    const uint8_t* row = rgb.ptr<uint8_t>(r);
+    std::copy(row, row + rgb.cols * 3, o.pixels.begin() + static_cast<size_t>(r) * rgb.cols * 3);
+  }
+  return o;
+}
+
+absl::StatusOr<domain::Region> RegionFromProto(const v1::Region& r, const std::string& field) {
+  for (float v : {r.x(), r.y(), r.radius(), r.width(), r.height()}) {
+    if (!std::isfinite(v)) return Invalid(field, "has a non-finite coordinate");
+  }
+  if (r.radius() < 0 || r.width() < 0 || r.height() < 0) {
+    return Invalid(field, "radius, width and height must not be negative");
+  }
+  if (r.radius() == 0 && (r.width() == 0 || r.height() == 0)) {
+    return Invalid(field, "needs a radius (disc) or a width and height (rectangle)");
+  }
+  domain::Region region;
+  region.x = r.x();
+  region.y = r.y();
+  region.radius = r.radius();
+  region.width = r.width();
+  region.height = r.height();
+  return region;
+}
+
+}  // namespace
+
+absl::StatusOr<Observation> ObservationFromProto(const v1::Observation& proto,
+                                                 const std::string& field) {
+  switch (proto.kind_case()) {
+    case v1::Observation::kVector: {
+      Observation o;
+      o.values.assign(proto.vector().values().begin(), proto.vector().values().end());
+      return o;  // size and finiteness are the domain's to judge
+    }
+    case v1::Observation::kImage:
+      return ImageFromProto(proto.image(), field + ".image");
+    default:
+      return Invalid(field, "is missing (set vector or image)");
+  }
+}
+
+void ObservationToProto(const Observation& observation, v1::Observation* proto) {
+  if (!observation.is_image()) {
+    proto->mutable_vector()->mutable_values()->Assign(observation.values.begin(),
+                                                      observation.values.end());
+    return;
+  }
+  v1::Image* image = proto->mutable_image();
+  image->set_encoding(v1::Image::RAW_RGB8);
+  image->set_height(observation.height);
+  image->set_width(observation.width);
+  image->set_channels(observation.channels);
+  image->set_data(observation.pixels.data(), observation.pixels.size());
+}
+
+bool HasSettings(const v1::PlannerSettings& s) {
+  return s.has_queries() || s.has_time_budget_ms() || s.has_exploration() ||
+         s.has_action_widening_k() || s.has_action_widening_alpha() ||
+         s.has_observation_widening_k() || s.has_observation_widening_alpha() ||
+         s.has_particles_per_node() || s.has_max_depth() || s.has_num_particles();
+}
+
+absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
+                                                  agent::AgentOptions base, bool allow_particles,
+                                                  const std::string& field) {
+  planner::PlannerOptions& p = base.planner;
+  if (s.has_queries()) p.max_queries = s.queries();
+  if (s.has_time_budget_ms()) {
+    const double ms = s.time_budget_ms();
+    const double max_ms = 1000.0 * planner::PlannerOptions::kMaxTimeBudget.count();
+    if (!std::isfinite(ms) || ms < 0 || ms > max_ms) {
+      return Invalid(field + ".time_budget_ms",
+                     absl::StrCat("is ", ms, "; must be in [0, ", max_ms, "]"));
+    }
+    p.time_budget = std::chrono::microseconds(static_cast<int64_t>(ms * 1000.0));
+  }
+  if (s.has_exploration()) p.exploration = s.exploration();
+  if (s.has_action_widening_k()) p.action_widening_k = s.action_widening_k();
+  if (s.has_action_widening_alpha()) p.action_widening_alpha = s.action_widening_alpha();
+  if (s.has_observation_widening_k()) p.observation_widening_k = s.observation_widening_k();
+  if (s.has_observation_widening_alpha()) {
+    p.observation_widening_alpha = s.observation_widening_alpha();
+  }
+  if (s.has_particles_per_node()) p.particles_per_node = s.particles_per_node();
+  if (s.has_max_depth()) p.max_depth = s.max_depth();
+  if (s.has_num_particles()) {
+    if (!allow_particles) {
+      return Invalid(field + ".num_particles", "can only be set at Reset");
+    }
+    if (s.num_particles() < 1 || s.num_particles() > planner::PlannerOptions::kMaxParticles) {
+      return Invalid(field + ".num_particles",
+                     absl::StrCat("is ", s.num_particles(), "; must be in [1, ",
+                                  planner::PlannerOptions::kMaxParticles, "]"));
+    }
+    base.filter.num_particles = s.num_particles();
+  }
+  if (absl::Status st = base.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
+  return base;
+}
+
+void SettingsToProto(const planner::PlannerOptions& o, int num_particles,
+                     v1::PlannerSettings* proto) {
+  proto->set_queries(o.max_queries);
+  proto->set_time_budget_ms(o.time_budget.count() / 1000.0);
+  proto->set_exploration(o.exploration);
+  proto->set_action_widening_k(o.action_widening_k);
+  proto->set_action_widening_alpha(o.action_widening_alpha);
+  proto->set_observation_widening_k(o.observation_widening_k);
+  proto->set_observation_widening_alpha(o.observation_widening_alpha);
+  proto->set_particles_per_node(o.particles_per_node);
+  proto->set_max_depth(o.max_depth);
+  if (num_particles > 0) proto->set_num_particles(num_particles);
+}
+
+absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
+                                                    const std::string& field) {
+  domain::TaskOverrides task;
+  for (int i = 0; i < proto.extra_traps_size(); ++i) {
+    VTS_ASSIGN_OR_RETURN(
+        domain::Region r,
+        RegionFromProto(proto.extra_traps(i), absl::StrCat(field, ".extra_traps[", i, "]")));
+    task.extra_traps.push_back(r);
+  }
+  if (proto.has_goal()) {
+    VTS_ASSIGN_OR_RETURN(task.goal, RegionFromProto(proto.goal(), field + ".goal"));
+  }
+  return task;
+}
+
+void TaskToProto(const domain::TaskOverrides& task, v1::TaskOverrides* proto) {
+  auto set = [](const domain::Region& r, v1::Region* out) {
+    out->set_x(r.x);
+    out->set_y(r.y);
+    out->set_radius(r.radius);
+    out->set_width(r.width);
+    out->set_height(r.height);
+  };
+  for (const domain::Region& r : task.extra_traps) set(r, proto->add_extra_traps());
+  if (task.goal.has_value()) set(*task.goal, proto->mutable_goal());
+}
+
+void PlanToProto(const planner::PlanResult& plan, const Eigen::VectorXf& action_vector,
+                 v1::PlanResponse* proto) {
+  proto->set_action(plan.action);
+  proto->mutable_action_vector()->Assign(action_vector.data(),
+                                         action_vector.data() + action_vector.size());
+  v1::PlanDiagnostics* d = proto->mutable_diagnostics();
+  d->set_queries(plan.queries);
+  d->set_belief_nodes(plan.belief_nodes);
+  d->set_action_nodes(plan.action_nodes);
+  d->set_max_depth(plan.max_depth);
+  for (const planner::RootActionStats& a : plan.root_actions) {
+    v1::RootAction* r = d->add_root_actions();
+    r->set_action(a.action);
+    r->set_q(a.q);
+    r->set_visits(a.visits);
+  }
+  d->set_elapsed_ms(plan.elapsed.count() / 1000.0);
+  d->set_truncated(plan.truncated);
+  d->set_fallback(plan.fallback);
+}
+
+planner::PlanResult PlanFromProto(const v1::PlanResponse& proto) {
+  planner::PlanResult plan;
+  const v1::PlanDiagnostics& d = proto.diagnostics();
+  plan.action = proto.action();
+  plan.queries = d.queries();
+  plan.belief_nodes = d.belief_nodes();
+  plan.action_nodes = d.action_nodes();
+  plan.max_depth = d.max_depth();
+  for (const v1::RootAction& r : d.root_actions()) {
+    plan.root_actions.push_back({r.action(), r.q(), r.visits()});
+  }
+  plan.elapsed = std::chrono::microseconds(static_cast<int64_t>(d.elapsed_ms() * 1000.0));
+  plan.truncated = d.truncated();
+  plan.fallback = d.fallback();
+  return plan;
+}
+
+void BeliefToProto(const belief::ParticleBelief& belief, v1::GetBeliefResponse* proto) {
+  const ParticleSet& p = belief.particles;
+  proto->set_step(belief.step);
+  proto->set_num_particles(p.size());
+  proto->set_state_dim(p.dim());
+  proto->mutable_states()->Assign(p.states.data(), p.states.data() + p.states.size());
+  proto->mutable_weights()->Assign(p.weights.data(), p.weights.data() + p.weights.size());
+}
+
+absl::StatusOr<ParticleSet> BeliefFromProto(const v1::GetBeliefResponse& proto) {
+  const int n = proto.num_particles(), d = proto.state_dim();
+  if (n < 0 || d < 0 || proto.states_size() != int64_t{n} * d || proto.weights_size() != n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("belief: ", proto.states_size(), " state values and ", proto.weights_size(),
+                     " weights do not fit ", n, " particles of dimension ", d));
+  }
+  ParticleSet set;
+  set.Resize(n, d);
+  std::copy(proto.states().begin(), proto.states().end(), set.states.data());
+  std::copy(proto.weights().begin(), proto.weights().end(), set.weights.data());
+  return set;
+}
+
+}  // namespace vts::server

@@ -1,0 +1,116 @@
+// File: session_ops.cc
+// Deadline policy: the planner gets the client's remaining time minus a reserve (a fifth of it, at
+// most 5 ms) for converting and sending the reply; below 1 ms of usable time the call fails with
+// DEADLINE_EXCEEDED before touching the session, rather than returning a plan the client cannot
+// use.
+#include "server/session_ops.h"
+
+#include "absl/strings/str_cat.h"
+#include "core/util/status_macros.h"
+#include "server/proto_convert.h"
+
+namespace vts::server {
+namespace {
+
+using std::chrono::microseconds;
+constexpr microseconds kMinPlanTime{1000};
+constexpr microseconds kMaxReserve{5000};
+
+double Seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<agent::Agent>> MakeSessionAgent(const ModelEntry& entry,
+                                                               const domain::TaskOverrides& task,
+                                                               const agent::AgentOptions& options,
+                                                               uint64_t seed) {
+  std::shared_ptr<const domain::Domain> domain = entry.default_domain;  // shared when unchanged
+  if (!task.empty()) {
+    absl::StatusOr<std::unique_ptr<domain::Domain>> custom =
+        domain::MakeDomain(entry.domain_name, task);
+    if (!custom.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("task: ", custom.status().message()));
+    }
+    domain = std::move(*custom);
+  }
+  VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
+                       agent::Agent::Create(domain, entry.model, options));
+  agent->Reset(seed);
+  return agent;
+}
+
+absl::Status CheckStillWanted(std::chrono::system_clock::time_point deadline,
+                              const std::atomic<bool>* cancelled) {
+  if (deadline != std::chrono::system_clock::time_point::max() &&
+      std::chrono::system_clock::now() >= deadline) {
+    return absl::DeadlineExceededError("the client deadline passed before the request was served");
+  }
+  if (cancelled != nullptr && cancelled->load(std::memory_order_relaxed)) {
+    return absl::CancelledError("the client cancelled the call before it was served");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerSettings& settings,
+                                      std::chrono::system_clock::time_point deadline,
+                                      const std::atomic<bool>* cancelled) {
+  PlanSetup setup;
+  if (HasSettings(settings)) {
+    VTS_ASSIGN_OR_RETURN(setup.override_options,
+                         ApplySettings(settings, session.agent->options(),
+                                       /*allow_particles=*/false, "settings"));
+  }
+  setup.stop.WithCancelFlag(cancelled);
+  if (deadline != std::chrono::system_clock::time_point::max()) {
+    const auto remaining =
+        std::chrono::duration_cast<microseconds>(deadline - std::chrono::system_clock::now());
+    const microseconds usable = remaining - std::min(remaining / 5, kMaxReserve);
+    if (usable < kMinPlanTime) {
+      return absl::DeadlineExceededError(
+          absl::StrCat("the client deadline leaves ", remaining.count(),
+                       " us; planning needs at least ", kMinPlanTime.count(), " us"));
+    }
+    setup.stop.WithDeadline(std::chrono::steady_clock::now() + usable);
+  }
+  return setup;
+}
+
+absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
+                           const Observation& observation, ServiceMetrics& metrics,
+                           v1::ObserveResponse* response) {
+  const auto start = std::chrono::steady_clock::now();
+  VTS_RETURN_IF_ERROR(session.agent->Observe(executed_action, observation));
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  metrics.ObserveBeliefUpdate(Seconds(elapsed));
+  response->set_step(session.agent->belief().step);
+  response->set_depleted(session.agent->depleted());
+  response->set_update_ms(Seconds(elapsed) * 1e3);
+  const Eigen::RowVectorXf mean = session.agent->belief().particles.Mean();
+  response->mutable_belief_mean()->Assign(mean.data(), mean.data() + mean.size());
+  return absl::OkStatus();
+}
+
+absl::Status PlanLocked(Session& session, PlanSetup setup, planner::PlannerWorkspace& workspace,
+                        ServiceMetrics& metrics, v1::PlanResponse* response) {
+  agent::Agent& agent = *session.agent;
+  if (!agent.has_observation()) {
+    return absl::FailedPreconditionError(
+        "Plan called before the first observation; send Observe (or ObserveAndPlan) first");
+  }
+  std::optional<planner::PlannerOptions> restore;
+  if (setup.override_options.has_value()) {
+    restore = agent.options().planner;
+    VTS_RETURN_IF_ERROR(agent.SetPlannerOptions(setup.override_options->planner));
+  }
+  absl::StatusOr<planner::PlanResult> plan = agent.Plan(setup.stop, workspace);
+  // The override is for this decision only; the saved options were valid, so this cannot fail.
+  if (restore.has_value()) agent.SetPlannerOptions(*restore).IgnoreError();
+  if (!plan.ok()) return plan.status();
+  metrics.ObserveTreeSearch(std::chrono::duration<double>(plan->elapsed).count());
+  PlanToProto(*plan, agent.domain().ActionVector(plan->action), response);
+  return absl::OkStatus();
+}
+
+}  // namespace vts::server

@@ -1,0 +1,51 @@
+// File: session_ops.h
+// The work a worker does on one locked session: belief update, plan (with a per-decision settings
+// override and a StopCondition from the client's deadline), reset. Every function validates before
+// it mutates, so a rejected request leaves the session exactly as it was.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+#include "absl/status/statusor.h"
+#include "core/domain/domain_factory.h"
+#include "server/metrics.h"
+#include "server/model_registry.h"
+#include "server/session_store.h"
+#include "vts/v1/planner.pb.h"
+
+namespace vts::server {
+
+// A fresh agent for `entry`'s model on its domain with `task` applied, reset with `seed`.
+absl::StatusOr<std::unique_ptr<agent::Agent>> MakeSessionAgent(const ModelEntry& entry,
+                                                               const domain::TaskOverrides& task,
+                                                               const agent::AgentOptions& options,
+                                                               uint64_t seed);
+
+// What a plan needs, checked before anything changes.
+struct PlanSetup {
+  std::optional<agent::AgentOptions> override_options;  // this decision only
+  StopCondition stop;
+};
+
+// DEADLINE_EXCEEDED or CANCELLED when nobody waits for the answer any more: checked before a
+// request mutates the session. (gRPC propagates deadlines rounded up to whole milliseconds, so a
+// call the client already gave up on can still arrive with a little time left.)
+absl::Status CheckStillWanted(std::chrono::system_clock::time_point deadline,
+                              const std::atomic<bool>* cancelled);
+
+// Merges the override, and turns the client deadline into a stop time with a small reserve for the
+// reply. DEADLINE_EXCEEDED when the deadline leaves no time to plan; INVALID_ARGUMENT for settings.
+absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerSettings& settings,
+                                      std::chrono::system_clock::time_point deadline,
+                                      const std::atomic<bool>* cancelled);
+
+// Session mutex held by the caller.
+absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
+                           const Observation& observation, ServiceMetrics& metrics,
+                           v1::ObserveResponse* response);
+absl::Status PlanLocked(Session& session, PlanSetup setup, planner::PlannerWorkspace& workspace,
+                        ServiceMetrics& metrics, v1::PlanResponse* response);
+
+}  // namespace vts::server

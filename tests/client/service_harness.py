@@ -1,0 +1,172 @@
+#!/usr/bin/python3
+"""Process-level tests of the planning service: starts the real vts-server on 127.0.0.1 (port 0,
+read back from --port_file), waits for grpc.health.v1 SERVING with vts-health, runs one scenario
+and checks that SIGTERM drains the server and it exits 0. Every wait is bounded.
+
+  service_harness.py {drain,client,loadgen,python} --server_bin B --health_bin H --models D ...
+"""
+import argparse
+import atexit
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+def run(cmd, timeout=120):
+    print("+", " ".join(cmd), flush=True)
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=timeout)
+    print(done.stdout, flush=True)
+    if done.returncode != 0:
+        fail(f"{cmd[0]} exited {done.returncode}")
+    return done.stdout
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Server:
+    def __init__(self, args, workdir, *extra):
+        self.port_file = os.path.join(workdir, f"port.{os.getpid()}.{time.monotonic_ns()}")
+        self.log_path = self.port_file + ".log"
+        self.log = open(self.log_path, "w")
+        cmd = [args.server_bin, "--listen", "127.0.0.1:0", "--port_file", self.port_file,
+               "--models", args.models, "--drain_timeout_s", "10", *extra]
+        print("+", " ".join(cmd), flush=True)
+        self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT)
+        atexit.register(self.kill)  # a failed scenario must not leave the server running
+        give_up = time.monotonic() + 30
+        while not os.path.exists(self.port_file):
+            if self.proc.poll() is not None or time.monotonic() > give_up:
+                self.dump()
+                fail("vts-server did not start listening")
+            time.sleep(0.05)
+        self.address = "127.0.0.1:" + open(self.port_file).read().strip()
+        run([args.health_bin, "--server", self.address, "--wait_s", "30"], timeout=60)
+
+    def kill(self):
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+
+    def dump(self):
+        self.log.flush()
+        lines = open(self.log_path).read().splitlines()
+        print("\n".join(["server log (tail):"] + lines[-30:]), flush=True)
+
+    def stop(self, expect_rc=0):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+        try:
+            rc = self.proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.dump()
+            fail("vts-server did not exit within 30 s of SIGTERM")
+        self.dump()
+        if rc != expect_rc:
+            fail(f"vts-server exited {rc} after SIGTERM, expected {expect_rc}")
+        return open(self.log_path).read()
+
+
+def scenario_client(args, workdir):
+    config = os.path.join(workdir, "server.json")  # also exercises --config
+    with open(config, "w") as f:
+        json.dump({"log_requests": False, "workers": 1, "reflection": True}, f)
+    server = Server(args, workdir, "--config", config)
+    client_json, eval_json = os.path.join(workdir, "client.json"), os.path.join(workdir, "eval.json")
+    common = ["--episodes", "3", "--seed", "5", "--json"]
+    run([args.client_bin, "--server", server.address, "--concurrency", "2", *common, client_json])
+    run([args.eval_bin, *common, eval_json])
+    remote, local = json.load(open(client_json)), json.load(open(eval_json))
+    for r, l in zip(remote["per_episode"], local["per_episode"]):
+        if r["actions"] != l["actions"]:
+            fail(f"episode {r.get('episode')}: remote actions differ from in-process")
+    if len(remote["per_episode"]) != 3 or "overhead_ms_p50" not in remote["service"]:
+        fail("vts-client JSON lacks episodes or the service section")
+    print("remote == in-process for 3 episodes; service:", remote["service"])
+    server.stop()
+
+
+def scenario_loadgen(args, workdir):
+    server = Server(args, workdir, "--log_requests=false", "--max_sessions", "3")
+    out = os.path.join(workdir, "load.json")
+    base = [args.loadgen_bin, "--server", server.address, "--warmup_s", "0.3", "--measure_s", "1",
+            "--json", out]
+    run(base + ["--concurrency", "2"])
+    report = json.load(open(out))
+    if report["rpcs"]["ObserveAndPlan"]["ok"] < 1:
+        fail("no successful ObserveAndPlan under load")
+    run(base + ["--concurrency", "6"])  # more sessions than the cap of 3
+    report = json.load(open(out))
+    codes = report["rpcs"].get("Reset", {}).get("codes", {})
+    if codes.get("RESOURCE_EXHAUSTED", 0) < 1:
+        fail(f"expected RESOURCE_EXHAUSTED at the session cap, got {codes}")
+    server.stop()
+
+
+def scenario_python(args, workdir):
+    server = Server(args, workdir, "--log_requests=false")
+    out = run(["/usr/bin/python3", args.example, "--server", server.address, "--stubs",
+               args.python_stubs, "--episodes", "2", "--seed", "3", "--require_goal"])
+    if "reached the goal" not in out:
+        fail("the Python example did not report an outcome")
+    server.stop()
+
+
+def scenario_drain(args, workdir):
+    metrics_port = free_port()
+    server = Server(args, workdir, "--metrics_port", str(metrics_port))
+    text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
+    if b"vts_sessions_active" not in text:
+        fail("metrics endpoint lacks vts_sessions_active")
+    load = subprocess.Popen([args.loadgen_bin, "--server", server.address, "--concurrency", "2",
+                             "--warmup_s", "0", "--measure_s", "3", "--queries", "2000"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # Wait until requests are in flight; on a loaded machine the first may take a while.
+    counted = b'vts_requests_total{code="OK",method="ObserveAndPlan"}'
+    deadline = time.monotonic() + 30
+    text = b""
+    while counted not in text and time.monotonic() < deadline and load.poll() is None:
+        time.sleep(0.2)
+        text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
+    if counted not in text:
+        fail("metrics lack request counts by method and code")
+    log = server.stop(expect_rc=0)
+    load_out, _ = load.communicate(timeout=60)
+    print(load_out)
+    if '"event":"draining"' not in log or '"event":"stopped"' not in log:
+        fail("server log lacks the draining/stopped events")
+    if '"rpc":"ObserveAndPlan"' not in log:
+        fail("server log lacks per-request lines")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python"])
+    for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
+                 "loadgen_bin", "example", "python_stubs"]:
+        parser.add_argument("--" + flag, default="")
+    args = parser.parse_args()
+    os.makedirs(args.workdir or tempfile.gettempdir(), exist_ok=True)
+    workdir = tempfile.mkdtemp(prefix=args.scenario + ".", dir=args.workdir or None)
+    globals()["scenario_" + args.scenario](args, workdir)
+    print("PASS")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,173 @@
+// File: planning_service_limits_test.cc
+// The planning service under its limits and through its lifecycle: session cap and full queue
+// (RESOURCE_EXHAUSTED), time budgets and client deadlines (truncated / DEADLINE_EXCEEDED with no
+// change), health NOT_SERVING until warm, draining, idle expiry, and loading the shipped bundles.
+// In-process server on 127.0.0.1; no timing asserts.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "tests/server/rpc_helpers.h"
+#include "tests/server/test_server.h"
+
+namespace vts::server {
+namespace {
+
+using namespace testing;  // NOLINT: the test helpers
+
+TEST(PlanningServiceTest, SessionCapIsResourceExhausted) {
+  auto options = InProcessServer::DefaultOptions();
+  options.max_sessions = 2;
+  InProcessServer server(options);
+  auto& stub = server.stub();
+  const std::string first = Reset(stub, 1);
+  Reset(stub, 2);
+  grpc::Status st;
+  Reset(stub, 3, &st);
+  ExpectCode(st, grpc::StatusCode::RESOURCE_EXHAUSTED, "session cap of 2");
+  // Restarting an existing session is not a new one, and closing frees a slot.
+  grpc::ClientContext ctx;
+  v1::CloseSessionRequest close;
+  close.set_session_id(first);
+  v1::CloseSessionResponse closed;
+  ASSERT_TRUE(stub.CloseSession(&ctx, close, &closed).ok());
+  EXPECT_FALSE(Reset(stub, 4).empty());
+}
+
+TEST(PlanningServiceTest, FullQueueIsResourceExhausted) {
+  auto options = InProcessServer::DefaultOptions();
+  options.workers = 1;
+  options.queue_capacity = 1;
+  InProcessServer server(options);
+  auto& stub = server.stub();
+  v1::PlannerSettings slow;
+  slow.set_queries(100000);
+  slow.set_time_budget_ms(400);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 4; ++i) {
+    ids.push_back(Reset(stub, i));
+    ASSERT_TRUE(Observe(stub, ids.back(), std::nullopt, Vector(kObservation)).ok());
+  }
+  // One running + one queued at most: of four concurrent 400 ms plans at least two are refused.
+  std::vector<grpc::Status> results(4);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) {
+    threads.emplace_back([&, i] {
+      v1::PlanResponse plan;
+      results[i] = Plan(stub, ids[i], &plan, slow);
+    });
+  }
+  for (auto& t : threads) t.join();
+  int ok = 0, exhausted = 0;
+  for (const grpc::Status& st : results) {
+    if (st.ok()) ++ok;
+    if (st.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+      ++exhausted;
+      EXPECT_THAT(st.error_message(), HasSubstr("queue is full"));
+    }
+  }
+  EXPECT_GE(ok, 1);
+  EXPECT_GE(exhausted, 2);
+  EXPECT_EQ(ok + exhausted, 4);
+}
+
+TEST(PlanningServiceTest, TimeBudgetTruncatesAndReportsIt) {
+  InProcessServer server;
+  auto& stub = server.stub();
+  const std::string id = Reset(stub, 5);
+  ASSERT_TRUE(Observe(stub, id, std::nullopt, Vector(kObservation)).ok());
+  v1::PlannerSettings settings;
+  settings.set_queries(100000);
+  settings.set_particles_per_node(2000);
+  settings.set_time_budget_ms(50);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(stub, id, &plan, settings).ok());
+  EXPECT_TRUE(plan.diagnostics().truncated());
+  EXPECT_LT(plan.diagnostics().queries(), 100000);
+}
+
+TEST(PlanningServiceTest, ClientDeadlineIsHonoured) {
+  InProcessServer server;
+  auto& stub = server.stub();
+  const std::string id = Reset(stub, 5);
+  ASSERT_TRUE(Observe(stub, id, std::nullopt, Vector(kObservation)).ok());
+  const v1::GetBeliefResponse before = Belief(stub, id);
+  {  // No time left to plan: DEADLINE_EXCEEDED (from the server or the client), nothing changes.
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::microseconds(300));
+    v1::ObserveAndPlanRequest req;
+    req.set_session_id(id);
+    req.set_executed_action(0);
+    *req.mutable_observation() = Vector(kObservation);
+    v1::ObserveAndPlanResponse resp;
+    EXPECT_EQ(stub.ObserveAndPlan(&ctx, req, &resp).error_code(),
+              grpc::StatusCode::DEADLINE_EXCEEDED);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a late worker would be done
+  ExpectSameBelief(before, Belief(stub, id));
+  {  // A search far longer than the deadline is cut short and still answers in time.
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    v1::PlanRequest req;
+    req.set_session_id(id);
+    req.mutable_settings()->set_queries(100000);
+    req.mutable_settings()->set_particles_per_node(5000);
+    v1::PlanResponse resp;
+    const grpc::Status st = stub.Plan(&ctx, req, &resp);
+    // On a badly overloaded machine the reply itself may miss the deadline; never anything else.
+    if (st.ok()) {
+      EXPECT_TRUE(resp.diagnostics().truncated());
+    } else {
+      EXPECT_EQ(st.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << st.error_message();
+    }
+  }
+}
+
+TEST(PlanningServiceTest, HealthIsNotServingUntilModelsAreWarm) {
+  InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
+  EXPECT_EQ(server.Health(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  grpc::Status st;
+  Reset(server.stub(), 1, &st);
+  ExpectCode(st, grpc::StatusCode::UNAVAILABLE, "warming");
+  server.LoadModels();
+  EXPECT_EQ(server.Health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_FALSE(Reset(server.stub(), 1).empty());
+}
+
+TEST(PlanningServiceTest, DrainingRefusesNewSessionsOnly) {
+  InProcessServer server;
+  auto& stub = server.stub();
+  const std::string id = Reset(stub, 1);
+  server.service().StartDraining();
+  grpc::Status st;
+  Reset(stub, 2, &st);
+  ExpectCode(st, grpc::StatusCode::UNAVAILABLE, "draining");
+  EXPECT_TRUE(Observe(stub, id, std::nullopt, Vector(kObservation)).ok());
+}
+
+TEST(PlanningServiceTest, IdleSessionsExpire) {
+  auto options = InProcessServer::DefaultOptions();
+  options.idle_timeout = std::chrono::milliseconds(1);
+  InProcessServer server(options);
+  const std::string id = Reset(server.stub(), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  server.service().sessions().ExpireIdle();  // the background sweep may have been first
+  EXPECT_EQ(server.service().sessions().size(), 0);
+  v1::PlanResponse plan;
+  ExpectCode(Plan(server.stub(), id, &plan), grpc::StatusCode::NOT_FOUND, "expired");
+}
+
+TEST(PlanningServiceTest, ServesTheShippedBundles) {
+  const std::vector<ModelSource> sources = ListModelSources(VTS_SOURCE_DIR "/models");
+  ASSERT_FALSE(sources.empty());
+  EXPECT_EQ(sources.front().name, "floor/oracle");
+  if (sources.size() == 1) GTEST_SKIP() << "no bundles under models/";
+  for (const ModelSource& source : sources) {
+    absl::StatusOr<ModelEntry> entry = LoadAndWarm(source);
+    EXPECT_TRUE(entry.ok()) << source.name << ": " << entry.status();
+  }
+}
+
+}  // namespace
+}  // namespace vts::server

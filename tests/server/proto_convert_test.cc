@@ -1,0 +1,109 @@
+// File: proto_convert_test.cc
+// Proto <-> core conversions: PNG/JPEG/raw images decode to the same RGB8 pixels, settings overlay
+// the defaults and are range-checked with field paths, tasks and plans round-trip.
+#include "server/proto_convert.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/testing/status_matchers.h"
+
+namespace vts::server {
+namespace {
+
+using ::testing::HasSubstr;
+using vts::testing::StatusIs;
+
+TEST(ProtoConvertTest, PngDecodesToRgb) {
+  cv::Mat bgr(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));  // B, G, R
+  std::vector<uchar> png;
+  ASSERT_TRUE(cv::imencode(".png", bgr, png));
+  v1::Observation proto;
+  proto.mutable_image()->set_encoding(v1::Image::PNG);
+  proto.mutable_image()->set_data(png.data(), png.size());
+  auto o = ObservationFromProto(proto);
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->height, 2);
+  EXPECT_EQ(o->width, 3);
+  EXPECT_EQ(o->channels, 3);
+  EXPECT_EQ(o->pixels[0], 30);  // red first
+  EXPECT_EQ(o->pixels[2], 10);
+
+  proto.mutable_image()->set_height(5);
+  EXPECT_THAT(ObservationFromProto(proto),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("decodes to 2x3")));
+}
+
+TEST(ProtoConvertTest, RawImageRoundTrips) {
+  Observation image;
+  image.height = 2;
+  image.width = 2;
+  image.channels = 3;
+  image.pixels = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  v1::Observation proto;
+  ObservationToProto(image, &proto);
+  auto back = ObservationFromProto(proto);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->pixels, image.pixels);
+  proto.mutable_image()->set_channels(1);
+  EXPECT_THAT(ObservationFromProto(proto),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 channels")));
+}
+
+TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
+  v1::PlannerSettings s;
+  s.set_queries(250);
+  s.set_time_budget_ms(20);
+  s.set_num_particles(300);
+  auto options = ApplySettings(s, {}, /*allow_particles=*/true);
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->planner.max_queries, 250);
+  EXPECT_EQ(options->planner.time_budget, std::chrono::milliseconds(20));
+  EXPECT_EQ(options->filter.num_particles, 300);
+  EXPECT_EQ(options->planner.exploration, planner::PlannerOptions().exploration);
+  EXPECT_THAT(ApplySettings(s, {}, /*allow_particles=*/false),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.num_particles")));
+  s.Clear();
+  s.set_time_budget_ms(61000);
+  EXPECT_THAT(ApplySettings(s, {}, true),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.time_budget_ms")));
+  s.Clear();
+  s.set_action_widening_alpha(2);
+  EXPECT_THAT(ApplySettings(s, {}, true),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action_widening_alpha")));
+}
+
+TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
+  domain::TaskOverrides task;
+  task.extra_traps.push_back({1.0f, 0.3f, 0.1f});
+  task.goal = domain::Region{0.5f, 0.2f, 0.1f};
+  v1::TaskOverrides proto;
+  TaskToProto(task, &proto);
+  auto back = TaskFromProto(proto);
+  ASSERT_TRUE(back.ok());
+  ASSERT_EQ(back->extra_traps.size(), 1u);
+  EXPECT_EQ(back->extra_traps[0].x, 1.0f);
+  ASSERT_TRUE(back->goal.has_value());
+  proto.mutable_extra_traps(0)->set_radius(-1);
+  EXPECT_THAT(TaskFromProto(proto),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("task.extra_traps[0]")));
+
+  planner::PlanResult plan;
+  plan.action = 3;
+  plan.queries = 42;
+  plan.root_actions = {{3, 1.5, 7}};
+  plan.truncated = true;
+  v1::PlanResponse response;
+  PlanToProto(plan, Eigen::Vector2f(0.1f, 0.2f), &response);
+  const planner::PlanResult again = PlanFromProto(response);
+  EXPECT_EQ(again.action, 3);
+  EXPECT_EQ(again.queries, 42);
+  EXPECT_EQ(again.root_actions[0].visits, 7);
+  EXPECT_TRUE(again.truncated);
+  EXPECT_EQ(response.action_vector_size(), 2);
+}
+
+}  // namespace
+}  // namespace vts::server

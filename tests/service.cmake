@@ -1,0 +1,36 @@
+# Tests of the planning service (server/, client/, deploy/): GoogleTest binaries for the RPCs and
+# the remote controller, plus process-level tests that start the real vts-server on 127.0.0.1 (a
+# free port chosen by the server, read back from --port_file) and drive it with vts-client,
+# vts-loadgen and the Python example, and that check SIGTERM drains and exits 0.
+if(NOT TARGET vts_server)
+  return()
+endif()
+
+vts_add_test(server/planning_service_test LIBS vts_server)
+vts_add_test(server/planning_service_limits_test LIBS vts_server)
+target_compile_definitions(server_planning_service_limits_test
+                           PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vts_add_test(server/proto_convert_test LIBS vts_server)
+vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
+
+set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harness.py
+    --server_bin $<TARGET_FILE:vts-server> --health_bin $<TARGET_FILE:vts-health>
+    --models ${PROJECT_SOURCE_DIR}/models --workdir ${CMAKE_CURRENT_BINARY_DIR}/service_runs)
+
+add_test(NAME service_sigterm_drain COMMAND ${VTS_HARNESS} drain
+         --loadgen_bin $<TARGET_FILE:vts-loadgen>)
+add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
+         --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
+add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
+         --loadgen_bin $<TARGET_FILE:vts-loadgen>)
+add_test(NAME service_python_example COMMAND ${VTS_HARNESS} python
+         --example ${PROJECT_SOURCE_DIR}/client/python/vts_client_example.py
+         --python_stubs ${VTS_PYTHON_OUT})
+set_tests_properties(service_sigterm_drain service_end_to_end_client service_loadgen_smoke
+                     service_python_example PROPERTIES TIMEOUT 180)
+
+find_program(VTS_DOCKER_COMPOSE docker-compose)
+if(VTS_DOCKER_COMPOSE)
+  add_test(NAME deploy_compose_config
+           COMMAND ${VTS_DOCKER_COMPOSE} -f ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml config -q)
+endif()
