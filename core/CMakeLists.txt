@@ -33,3 +33,4 @@ target_link_libraries(vts_eval
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark_learned.cmake OPTIONAL)

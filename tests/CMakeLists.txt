@@ -21,5 +21,6 @@ vts_add_test(core/agent/agent_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark_learned.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)

@@ -12,6 +12,7 @@
 #include "absl/strings/numbers.h"
 #include "core/models/model_loader.h"
 #include "core/training/floor_trainer.h"
+#include "core/training/lightdark_train_cli.h"
 #include "core/training/quick_eval.h"
 
 namespace {
@@ -23,7 +24,10 @@ constexpr char kUsage[] = R"(usage: vts-train --domain floor --out DIR [flags]
   --batch B             true pairs per Z/P step (64)      --particles K   per pair (16)
   --zp-lr X (1e-3)      --g-lr X (1e-3)                    --g-beta X      KL weight (1)
   --width W             hidden width of every net (256, the spec's)
+  --z-joint-width W     hidden width of Z's joint head only (the planner's hot loop)
   --threads T           torch threads (1)                  --checkpoint-every N (1000)
+  --no-uniform-negatives  the spec's two negative sets only (see docs/learned-models.md)
+  --stop-after N        stop after global step N of the schedule (resume later with --resume)
   --resume              continue from DIR/checkpoint       --quiet         no progress bar
   --eval-episodes N     after training, run N episodes (0)
   --eval-only --model DIR   evaluate an existing bundle (or "oracle") instead of training
@@ -64,11 +68,14 @@ int Evaluate(const std::string& model_path, const vts::training::QuickEvalOption
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (vts::training::IsLightDarkTrainCommand(argc, argv)) {
+    return vts::training::LightDarkTrainMain(argc, argv);
+  }
   vts::training::FloorTrainOptions o;
   vts::training::QuickEvalOptions eval;
   std::string domain = "floor", model_path;
   bool eval_only = false;
-  int width = 0;
+  int width = 0, z_joint_width = 0;
   std::map<std::string, std::string> values;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -81,6 +88,7 @@ int main(int argc, char** argv) {
     if (arg == "resume") { o.resume = true; continue; }
     if (arg == "quiet") { o.progress = false; continue; }
     if (arg == "eval-only") { eval_only = true; continue; }
+    if (arg == "no-uniform-negatives") { o.uniform_negatives = false; continue; }
     std::string value;
     if (const size_t eq = arg.find('='); eq != std::string::npos) {
       value = arg.substr(eq + 1);
@@ -104,8 +112,10 @@ int main(int argc, char** argv) {
     else if (arg == "g-lr") ok = Parse(value, o.g_lr);
     else if (arg == "g-beta") ok = Parse(value, o.g_beta);
     else if (arg == "width") ok = Parse(value, width);
+    else if (arg == "z-joint-width") ok = Parse(value, z_joint_width);
     else if (arg == "threads") ok = Parse(value, o.threads);
     else if (arg == "checkpoint-every") ok = Parse(value, o.checkpoint_every);
+    else if (arg == "stop-after") ok = Parse(value, o.stop_after);
     else if (arg == "eval-episodes") ok = Parse(value, eval.episodes);
     else if (arg == "eval-threads") ok = Parse(value, eval.threads);
     else if (arg == "eval-seed") ok = absl::SimpleAtoi(value, &eval.seed);
@@ -124,6 +134,9 @@ int main(int argc, char** argv) {
     return Evaluate(model_path, eval);
   }
   if (width > 0) o.arch = vts::models::FloorArchitecture::WithHiddenWidth(width);
+  if (z_joint_width > 0) {
+    for (size_t i = 1; i + 1 < o.arch.z_joint.size(); ++i) o.arch.z_joint[i] = z_joint_width;
+  }
   const std::string blas = vts::training::TorchBlasInfo();
   if (blas.find("openblas") == std::string::npos) {
     std::fprintf(stderr, "vts-train: WARNING: LibTorch BLAS is '%s', not OpenBLAS; training will "

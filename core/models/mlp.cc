@@ -47,24 +47,50 @@ __attribute__((target("avx2,fma"))) void TileAvx2(const float* a, int lda, const
   }
 }
 
+// Runs the rows [r, r + rows) of one column panel with a tile of exactly `rows` rows, so that a
+// single row (Generate, Encode) does not pay for six.
+template <int V>
+__attribute__((target("avx2,fma"))) void PanelRemainder(const float* a, int lda, const float* wt,
+                                                        int ldw, const float* bias, float* c,
+                                                        int k, int rows, Activation act) {
+  switch (rows) {
+    case 1: return TileAvx2<1, V>(a, lda, wt, ldw, bias, c, ldw, k, 1, act);
+    case 2: return TileAvx2<2, V>(a, lda, wt, ldw, bias, c, ldw, k, 2, act);
+    case 3: return TileAvx2<3, V>(a, lda, wt, ldw, bias, c, ldw, k, 3, act);
+    case 4: return TileAvx2<4, V>(a, lda, wt, ldw, bias, c, ldw, k, 4, act);
+    default: return TileAvx2<5, V>(a, lda, wt, ldw, bias, c, ldw, k, rows, act);
+  }
+}
+
+template <int V>
+__attribute__((target("avx2,fma"))) void PanelAvx2(const float* a, int lda, int n, int k,
+                                                   const float* wt, int ldw, const float* bias,
+                                                   float* c, Activation act) {
+  constexpr int kRows = 6;
+  int r = 0;
+  for (; r + kRows <= n; r += kRows) {
+    TileAvx2<kRows, V>(a + static_cast<size_t>(r) * lda, lda, wt, ldw, bias,
+                       c + static_cast<size_t>(r) * ldw, ldw, k, kRows, act);
+  }
+  if (r < n) {
+    PanelRemainder<V>(a + static_cast<size_t>(r) * lda, lda, wt, ldw, bias,
+                      c + static_cast<size_t>(r) * ldw, k, n - r, act);
+  }
+}
+
 __attribute__((target("avx2,fma"))) void DenseAvx2(const float* a, int lda, int n, int k,
                                                     const float* wt, int ldw, const float* bias,
                                                     float* c, Activation act) {
-  constexpr int kRows = 6;
   for (int col = 0; col < ldw;) {
-    if (ldw - col >= 16) {
-      for (int r = 0; r < n; r += kRows) {
-        TileAvx2<kRows, 2>(a + static_cast<size_t>(r) * lda, lda, wt + col, ldw, bias + col,
-                           c + static_cast<size_t>(r) * ldw + col, ldw, k, std::min(kRows, n - r),
-                           act);
-      }
+    // Single rows are bound by weight loads, not FMAs: wider panels keep more loads in flight.
+    if (n == 1 && ldw - col >= 32) {
+      PanelAvx2<4>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
+      col += 32;
+    } else if (ldw - col >= 16) {
+      PanelAvx2<2>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
       col += 16;
     } else {
-      for (int r = 0; r < n; r += kRows) {
-        TileAvx2<kRows, 1>(a + static_cast<size_t>(r) * lda, lda, wt + col, ldw, bias + col,
-                           c + static_cast<size_t>(r) * ldw + col, ldw, k, std::min(kRows, n - r),
-                           act);
-      }
+      PanelAvx2<1>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
       col += 8;
     }
   }

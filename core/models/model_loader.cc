@@ -1,6 +1,7 @@
 #include "core/models/model_loader.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/models/lightdark_model.h"
 #include "core/models/mlp_floor_model.h"
 #include "core/models/oracle_factory.h"
 
@@ -21,6 +22,11 @@ absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
           : "";
   if (type == kFloorArchitectureType) {
     auto model = MlpFloorModel::FromBundle(*bundle);
+    if (!model.ok()) return model.status();
+    return std::shared_ptr<const ObservationModel>(std::move(*model));
+  }
+  if (type == kLightDarkArchitectureType) {
+    auto model = LightDarkModel::FromBundle(*bundle);
     if (!model.ok()) return model.status();
     return std::shared_ptr<const ObservationModel>(std::move(*model));
   }

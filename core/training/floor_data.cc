@@ -56,6 +56,12 @@ ZpBatch SampleZpBatch(Rng& rng, int batch, int k, double perturb_sigma, int nois
     }
   }
   FillNormal(rng, b.noise);
+  b.uniform = torch::empty({batch, k, 2});
+  float* u = b.uniform.data_ptr<float>();
+  for (int i = 0; i < batch * k; ++i) {
+    const Eigen::Vector2f state = SampleFloorState(rng, false);
+    for (int c = 0; c < 2; ++c) u[2 * i + c] = (state[c] - norm.state_mean[c]) / norm.state_scale[c];
+  }
   return b;
 }
 

@@ -18,6 +18,7 @@ struct ZpBatch {
   torch::Tensor obs;        // [B, 4] their observations
   torch::Tensor perturbed;  // [B, K, 2] s̃ ~ N(s*, σ²), row b belongs to obs[b]
   torch::Tensor noise;      // [B, K, noise_dim] ε for P
+  torch::Tensor uniform;    // [B, K, 2] states uniform in the map (background negatives)
 };
 
 struct GBatch {

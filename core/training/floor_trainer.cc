@@ -94,10 +94,15 @@ StepLosses TrainStep(const FloorTrainOptions& o, const models::FloorNormalizatio
     // Z step: true pairs up, perturbed particles and (detached) proposals down.
     const torch::Tensor m = n.z->Features(b.obs);
     const torch::Tensor m_k = m.unsqueeze(1).expand({-1, k, -1});
+    torch::Tensor negatives = torch::log_sigmoid(-n.z->Logit(m_k, b.perturbed)).mean() +
+                              torch::log_sigmoid(-n.z->Logit(m_k, s_hat.detach())).mean();
+    double sets = 2.0;
+    if (o.uniform_negatives) {
+      negatives = negatives + torch::log_sigmoid(-n.z->Logit(m_k, b.uniform)).mean();
+      sets = 3.0;
+    }
     const torch::Tensor z_loss =
-        -torch::log_sigmoid(n.z->Logit(m, b.states)).mean() -
-        0.5 * (torch::log_sigmoid(-n.z->Logit(m_k, b.perturbed)).mean() +
-               torch::log_sigmoid(-n.z->Logit(m_k, s_hat.detach())).mean());
+        -torch::log_sigmoid(n.z->Logit(m, b.states)).mean() - negatives / sets;
     n.z_opt.zero_grad();
     z_loss.backward();
     n.z_opt.step();
@@ -130,7 +135,8 @@ absl::Status WriteFloorBundle(const std::string& dir, const FloorTrainOptions& o
   manifest["training"] = {
       {"seed", o.seed},           {"steps", r.steps},             {"zp_steps", o.zp_steps},
       {"g_steps", o.g_steps},     {"batch", o.batch},             {"particles", o.particles},
-      {"perturb_sigma", o.perturb_sigma}, {"zp_lr", o.zp_lr},     {"g_lr", o.g_lr},
+      {"perturb_sigma", o.perturb_sigma}, {"uniform_negatives", o.uniform_negatives},
+      {"zp_lr", o.zp_lr},     {"g_lr", o.g_lr},
       {"g_beta", o.g_beta},       {"g_batch", {o.g_states, o.g_obs_per_state}},
       {"threads", o.threads},     {"wall_seconds", r.wall_seconds},
       {"final_losses", {{"p", r.p_loss}, {"z", r.z_loss}, {"g", r.g_loss}, {"g_nll", r.g_nll},
@@ -184,7 +190,8 @@ absl::StatusOr<FloorTrainResult> Train(const FloorTrainOptions& o) {
   std::vector<StepLosses> history;
   const auto t0 = Clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  for (int step = start; step < total; ++step) {
+  const int end = o.stop_after > 0 ? std::min(total, o.stop_after) : total;
+  for (int step = start; step < end; ++step) {
     const StepLosses l = TrainStep(o, norm, nets, step);
     history.push_back(l);
     if ((step + 1) % o.log_every == 0 || step + 1 == total) {
@@ -194,7 +201,7 @@ absl::StatusOr<FloorTrainResult> Train(const FloorTrainOptions& o) {
       progress.Update(step + 1, absl::StrCat("P ", absl::SixDigits(l.p), " Z ", absl::SixDigits(l.z),
                                              " G ", absl::SixDigits(l.g)));
     }
-    if (o.checkpoint_every > 0 && (step + 1) % o.checkpoint_every == 0 && step + 1 < total) {
+    if (o.checkpoint_every > 0 && (step + 1) % o.checkpoint_every == 0 && step + 1 < end) {
       SaveCheckpoint(ckpt, nets, step + 1, previous_wall + elapsed(), norm);
       // A loadable snapshot per checkpoint, so that step counts can be compared by evaluation.
       FloorTrainResult snapshot;
@@ -206,7 +213,7 @@ absl::StatusOr<FloorTrainResult> Train(const FloorTrainOptions& o) {
   }
   progress.Finish();
   FloorTrainResult r;
-  r.steps = total;
+  r.steps = end;
   r.wall_seconds = previous_wall + elapsed();
   const size_t n = history.size(), tail = n > 100 ? n - 100 : 0, head = std::min<size_t>(n, 100);
   r.p_loss = MeanOf(history, tail, n, &StepLosses::p);
@@ -217,7 +224,7 @@ absl::StatusOr<FloorTrainResult> Train(const FloorTrainOptions& o) {
   r.first_p_loss = MeanOf(history, 0, head, &StepLosses::p);
   r.first_z_loss = MeanOf(history, 0, head, &StepLosses::z);
   r.first_g_loss = MeanOf(history, 0, head, &StepLosses::g);
-  SaveCheckpoint(ckpt, nets, total, r.wall_seconds, norm);
+  SaveCheckpoint(ckpt, nets, end, r.wall_seconds, norm);
 
   if (absl::Status s = WriteFloorBundle(o.out_dir, o, norm, r, nets); !s.ok()) return s;
   return r;

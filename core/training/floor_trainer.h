@@ -22,6 +22,10 @@ struct FloorTrainOptions {
   int batch = 64;                 // true pairs per Z/P step
   int particles = 16;             // K perturbed particles (and proposals) per pair
   double perturb_sigma = 0.01;    // σ of the perturbed particles, map units
+  // Decision (measured, docs/learned-models.md): add K states uniform in the map per pair as a
+  // third negative set, so that Z's logit is a density ratio against a background that covers the
+  // whole map, not only the truth's neighbourhood and wherever P happens to propose.
+  bool uniform_negatives = true;
   double zp_lr = 1e-3;
   double g_lr = 1e-3;
   double g_beta = 1.0;            // weight of the KL term
@@ -31,6 +35,7 @@ struct FloorTrainOptions {
   int log_every = 10;
   int threads = 1;                // torch intra-op threads (2 measured 5x slower on 2 cores)
   bool resume = false;            // continue from out_dir/checkpoint
+  int stop_after = 0;             // > 0: stop (checkpoint + bundle) after this global step
   bool progress = true;           // progress line on stderr
   models::FloorArchitecture arch;
 };

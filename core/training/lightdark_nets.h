@@ -1,0 +1,63 @@
+// File: lightdark_nets.h
+// The 3D Light-Dark networks as LibTorch modules, built from the LightDarkArchitecture that the
+// torch-free LightDarkModel reads from a bundle, and exported under the bundle's tensor names
+// ("conv.0.weight", "z_joint.1.bias", …, "g_log_sigma"). One conv encoder is shared: Z's loss and
+// the heading classifier train it; P and G read its feature detached. Training-only.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "core/models/bundle.h"
+#include "core/models/lightdark_model.h"
+#include "core/training/floor_nets.h"
+
+namespace vts::training {
+
+// Image [B, 3, 32, 32] (normalized) → standardized feature [B, F].
+class LdEncoderImpl : public torch::nn::Module {
+ public:
+  explicit LdEncoderImpl(const models::LightDarkArchitecture& arch);
+  torch::Tensor forward(torch::Tensor x);
+  torch::nn::Conv2d pointwise{nullptr};
+  std::vector<torch::nn::Conv2d> convs;
+  MlpNet fc{nullptr};
+};
+TORCH_MODULE(LdEncoder);
+
+// Z (encoder, observation branch, joint head) plus the heading classifier on the same feature.
+class LdZNetImpl : public torch::nn::Module {
+ public:
+  explicit LdZNetImpl(const models::LightDarkArchitecture& arch);
+  // m: [..., m], s: [..., 4] (x, y normalized, cos θ, sin θ) → logits [...].
+  torch::Tensor Logit(torch::Tensor m, torch::Tensor s);
+  LdEncoder encoder{nullptr};
+  MlpNet obs{nullptr}, joint{nullptr}, heading{nullptr};
+};
+TORCH_MODULE(LdZNet);
+
+// P: e = obs(f); (x, y) normalized = joint([e, ε]).
+class LdPNetImpl : public torch::nn::Module {
+ public:
+  explicit LdPNetImpl(const models::LightDarkArchitecture& arch);
+  torch::Tensor forward(torch::Tensor f, torch::Tensor eps);  // f [B, F], eps [B, K, n] → [B, K, 2]
+  MlpNet obs{nullptr}, joint{nullptr};
+};
+TORCH_MODULE(LdPNet);
+
+// G: CVAE over the feature f given c = (x, y, cos θ, sin θ), with a learned output scale.
+class LdGNetImpl : public torch::nn::Module {
+ public:
+  explicit LdGNetImpl(const models::LightDarkArchitecture& arch);
+  struct Loss {
+    torch::Tensor total, nll, kl;
+  };
+  Loss Compute(torch::Tensor c, torch::Tensor f, torch::Tensor noise, double beta);
+  MlpNet enc{nullptr}, dec{nullptr};
+  torch::nn::Linear mu{nullptr}, logvar{nullptr};
+  torch::Tensor log_sigma;
+};
+TORCH_MODULE(LdGNet);
+
+models::TensorMap ExportLightDarkTensors(LdZNet& z, LdPNet& p, LdGNet& g);
+
+}  // namespace vts::training

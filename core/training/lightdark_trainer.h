@@ -1,0 +1,54 @@
+// File: lightdark_trainer.h
+// TrainLightDarkModels: offline training of the 3D Light-Dark Z, P (adversarial, spec §4, every
+// perturbed particle paired with its own sample's observation; σ 0.1 in the dark, 0.01 in the light;
+// noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a CVAE over
+// the encoder feature on 40% noise). Deterministic under the seed; writes the bundle, train_log.csv
+// and loadable bundle snapshots (checkpoint/bundle_<step>) into out_dir.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "core/models/lightdark_model.h"
+
+namespace vts::training {
+
+struct LightDarkTrainOptions {
+  std::string out_dir;           // the bundle folder (models/lightdark/<version>)
+  uint64_t seed = 1;
+  int zp_steps = 3000;           // Z/P adversarial steps
+  int g_steps = 2000;            // G steps, after Z/P
+  int batch = 64;                // true pairs per Z/P step
+  int particles = 16;            // K perturbed particles (and proposals) per pair
+  double sigma_dark = 0.1, sigma_light = 0.01;
+  double wrong_heading = 0.25;   // share of perturbed particles also given a wrong heading
+  // Share of perturbed particles moved to a uniform free position instead (0 = the spec's
+  // objective exactly): far negatives teach Z global localization, which σ = 0.1 never shows it.
+  double uniform_negatives = 0.0;
+  double zp_lr = 1e-3;
+  double g_lr = 1e-3;
+  double g_beta = 1.0;
+  int g_states = 32;             // G batch: states × noisy observations per state
+  int g_obs_per_state = 4;
+  int pool = 16384;              // pre-rendered clean images
+  int refresh = 16;              // pool entries re-rendered per step
+  int checkpoint_every = 1000;   // bundle snapshots (0: only the final bundle)
+  int log_every = 10;
+  int threads = 1;
+  bool progress = true;
+  models::LightDarkArchitecture arch;
+};
+
+struct LightDarkTrainResult {
+  int steps = 0;
+  double wall_seconds = 0;
+  // Means over the last / first 100 steps of each phase.
+  double p_loss = 0, z_loss = 0, heading_loss = 0, g_loss = 0, g_nll = 0, g_kl = 0;
+  double first_p_loss = 0, first_z_loss = 0, first_heading_loss = 0, first_g_loss = 0;
+};
+
+// INVALID_ARGUMENT for bad options, INTERNAL for torch or file errors.
+absl::StatusOr<LightDarkTrainResult> TrainLightDarkModels(const LightDarkTrainOptions& options);
+
+}  // namespace vts::training

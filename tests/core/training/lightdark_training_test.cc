@@ -1,0 +1,117 @@
+// File: lightdark_training_test.cc
+// The Light-Dark trainer and nets: the torch modules and the torch-free LightDarkModel compute the
+// same Encode and Density from exported weights; a short training run lowers the heading and G
+// losses and writes a loadable bundle; two runs with one seed write identical weights.
+#include "core/training/lightdark_trainer.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/domain/light_dark.h"
+#include "core/models/bundle.h"
+#include "core/models/model_loader.h"
+#include "core/training/lightdark_data.h"
+#include "core/training/lightdark_nets.h"
+
+namespace vts::training {
+namespace {
+
+namespace fs = std::filesystem;
+
+LightDarkTrainOptions SmallOptions(const std::string& name) {
+  LightDarkTrainOptions o;
+  o.out_dir = (fs::path(testing::TempDir()) / name).string();
+  o.pool = 512;
+  o.refresh = 4;
+  o.batch = 32;
+  o.particles = 8;
+  o.checkpoint_every = 0;
+  o.progress = false;
+  return o;
+}
+
+TEST(LightDarkTrainingTest, TorchAndTorchFreeInferenceAgree) {
+  torch::manual_seed(5);
+  const models::LightDarkArchitecture arch;
+  LdZNet z(arch);
+  LdPNet p(arch);
+  LdGNet g(arch);
+  const std::string dir = (fs::path(testing::TempDir()) / "agree").string();
+  const models::LightDarkNormalization norm;
+  nlohmann::json manifest{{"domain", "lightdark"}, {"architecture", arch.ToJson()},
+                          {"normalization", norm.ToJson()}};
+  ASSERT_TRUE(models::WriteBundle(dir, manifest, ExportLightDarkTensors(z, p, g)).ok());
+  auto model = models::LoadObservationModel(dir, "lightdark");
+  ASSERT_TRUE(model.ok()) << model.status();
+
+  const domain::LightDark domain;
+  Rng rng(2);
+  LightDarkPool pool(domain, 8, rng);
+  const torch::Tensor images = pool.Images({0}, 0.4f, norm, rng);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor m = z->obs->forward(z->encoder->forward(images));
+  // Rebuild the same image as an Observation from the normalized tensor.
+  Observation o;
+  o.height = o.width = 32;
+  o.channels = 3;
+  o.pixels.resize(32 * 32 * 3);
+  const float* img = images.data_ptr<float>();
+  for (int pix = 0; pix < 1024; ++pix) {
+    for (int c = 0; c < 3; ++c) {
+      const float v = (img[c * 1024 + pix] * norm.pixel_std[c] + norm.pixel_mean[c]) * 255.0f;
+      o.pixels[pix * 3 + c] = static_cast<uint8_t>(std::lround(v));
+    }
+  }
+  auto f = (*model)->Encode(o);
+  ASSERT_TRUE(f.ok());
+  for (int k = 0; k < arch.m_dim(); ++k) EXPECT_NEAR((*f)[k], m[0][k].item<float>(), 2e-3) << k;
+  StateMatrix s = pool.states();
+  Eigen::VectorXf scores;
+  (*model)->Density(*f, s, scores);
+  const torch::Tensor logits = z->Logit(m.expand({8, -1}), StateInput(s, norm));
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(scores[i], logits[i].item<float>(), 2e-3) << i;
+}
+
+TEST(LightDarkTrainingTest, ShortRunLowersLossesAndWritesALoadableBundle) {
+  LightDarkTrainOptions o = SmallOptions("short");
+  o.zp_steps = 150;
+  o.g_steps = 150;
+  auto r = TrainLightDarkModels(o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->steps, 300);
+  EXPECT_LT(r->heading_loss, r->first_heading_loss);
+  EXPECT_LT(r->g_loss, r->first_g_loss);
+  EXPECT_TRUE(std::isfinite(r->z_loss) && std::isfinite(r->p_loss));
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "train_log.csv"));
+  auto model = models::LoadObservationModel(o.out_dir, "lightdark");
+  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_TRUE((*model)->specs().learned);
+}
+
+TEST(LightDarkTrainingTest, SameSeedSameWeights) {
+  models::TensorMap weights[2];
+  for (int run = 0; run < 2; ++run) {
+    LightDarkTrainOptions o = SmallOptions(run == 0 ? "seed_a" : "seed_b");
+    o.zp_steps = 12;
+    o.g_steps = 8;
+    ASSERT_TRUE(TrainLightDarkModels(o).ok());
+    auto w = models::ReadWeights((fs::path(o.out_dir) / models::kWeightsFile).string());
+    ASSERT_TRUE(w.ok());
+    weights[run] = *w;
+  }
+  ASSERT_EQ(weights[0].size(), weights[1].size());
+  for (const auto& [name, t] : weights[0]) EXPECT_EQ(t.data, weights[1].at(name).data) << name;
+}
+
+TEST(LightDarkTrainingTest, RejectsBadOptions) {
+  LightDarkTrainOptions o = SmallOptions("bad");
+  o.zp_steps = o.g_steps = 0;
+  EXPECT_EQ(TrainLightDarkModels(o).status().code(), absl::StatusCode::kInvalidArgument);
+  o = SmallOptions("bad2");
+  o.arch.fc[0] = 7;
+  EXPECT_EQ(TrainLightDarkModels(o).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace vts::training
