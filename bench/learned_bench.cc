@@ -45,6 +45,22 @@ void BM_Density100(benchmark::State& state) {
 }
 BENCHMARK(BM_Density100);
 
+void BM_Density100Resampled(benchmark::State& state) {
+  // 100 particles with 25 distinct states, as after resampling a peaked belief.
+  auto model = Model();
+  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  const Features f = *model->Encode(SomeObservation());
+  const StateMatrix distinct = SomeStates(25);
+  StateMatrix states(100, 2);
+  for (int i = 0; i < 100; ++i) states.row(i) = distinct.row(i % 25);
+  Eigen::VectorXf out(100);
+  for (auto _ : state) {
+    model->Density(f, states, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_Density100Resampled);
+
 void BM_Propose100(benchmark::State& state) {
   auto model = Model();
   if (!model) return state.SkipWithError("models/floor/v1 missing");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
@@ -16,6 +18,8 @@ using Json = nlohmann::json;
 struct Scratch {
   MlpScratch mlp;
   std::vector<float> input;
+  std::vector<uint64_t> keys;  // Density's distinct-state hash table
+  std::vector<int> slots, row_of;
 };
 Scratch& ThreadScratch() {
   thread_local Scratch scratch;
@@ -231,16 +235,41 @@ void MlpFloorModel::Density(const Features& features, const StateMatrix& states,
   out.resize(n);
   if (n == 0) return;
   Scratch& s = ThreadScratch();
-  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
-  for (int i = 0; i < n; ++i) {
-    float* row = s.input.data() + static_cast<size_t>(i) * width;
-    for (int k = 0; k < m_dim; ++k) row[k] = features[k];
-    row[m_dim] = (states(i, 0) - norm_.state_mean[0]) / norm_.state_scale[0];
-    row[m_dim + 1] = (states(i, 1) - norm_.state_mean[1]) / norm_.state_scale[1];
+  // Resampled beliefs hold many copies of the same state, and the deterministic transition keeps
+  // them identical down the tree: evaluate each distinct state once. Rows are independent in the
+  // kernel, so this changes no bit of the result.
+  size_t table_size = 16;
+  while (table_size < 2 * static_cast<size_t>(n)) table_size *= 2;
+  if (s.keys.size() < table_size) {
+    s.keys.resize(table_size);
+    s.slots.resize(table_size);
   }
-  const float* logits = z_joint_.Forward(s.input.data(), width, n, s.mlp);
+  if (s.row_of.size() < static_cast<size_t>(n)) s.row_of.resize(n);
+  std::fill(s.slots.begin(), s.slots.begin() + table_size, -1);
+  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
+  int unique = 0;
+  for (int i = 0; i < n; ++i) {
+    uint32_t bx, by;
+    const float x = states(i, 0), y = states(i, 1);
+    std::memcpy(&bx, &x, 4);
+    std::memcpy(&by, &y, 4);
+    const uint64_t key = (static_cast<uint64_t>(bx) << 32) | by;
+    size_t h = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (table_size - 1);
+    while (s.slots[h] >= 0 && s.keys[h] != key) h = (h + 1) & (table_size - 1);
+    if (s.slots[h] < 0) {
+      s.slots[h] = unique;
+      s.keys[h] = key;
+      float* row = s.input.data() + static_cast<size_t>(unique) * width;
+      for (int k = 0; k < m_dim; ++k) row[k] = features[k];
+      row[m_dim] = (x - norm_.state_mean[0]) / norm_.state_scale[0];
+      row[m_dim + 1] = (y - norm_.state_mean[1]) / norm_.state_scale[1];
+      ++unique;
+    }
+    s.row_of[i] = s.slots[h];
+  }
+  const float* logits = z_joint_.Forward(s.input.data(), width, unique, s.mlp);
   const int stride = z_joint_.output_stride();
-  for (int i = 0; i < n; ++i) out[i] = logits[static_cast<size_t>(i) * stride];
+  for (int i = 0; i < n; ++i) out[i] = logits[static_cast<size_t>(s.row_of[i]) * stride];
 }
 
 void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatrix& out) const {

@@ -60,6 +60,24 @@ TEST(MlpFloorModelTest, EncodeRejectsBadObservations) {
   EXPECT_THAT(model->Encode(o), StatusIs(absl::StatusCode::kInvalidArgument));
 }
 
+TEST(MlpFloorModelTest, DuplicateStatesScoreLikeSingleOnes) {
+  // Density evaluates each distinct state once; results must equal one-row calls bit for bit.
+  auto model = TestModel();
+  Observation o;
+  o.values = {0.5f, 0.05f, 1.5f, 0.45f};
+  const Features f = *model->Encode(o);
+  StateMatrix states(40, 2);
+  for (int i = 0; i < 40; ++i) states.row(i) << 0.1f * (i % 7), 0.05f * (i % 5);
+  states(39, 0) = -0.0f;  // distinct bits from +0.0 must still be handled
+  Eigen::VectorXf batch, single;
+  model->Density(f, states, batch);
+  for (int i = 0; i < 40; ++i) {
+    StateMatrix one = states.row(i);
+    model->Density(f, one, single);
+    EXPECT_EQ(batch[i], single[0]) << i;
+  }
+}
+
 TEST(MlpFloorModelTest, ConcurrentCallsAgree) {
   auto model = TestModel();
   Observation o;
@@ -84,8 +102,8 @@ TEST(MlpFloorModelTest, ConcurrentCallsAgree) {
   for (int m : mismatches) EXPECT_EQ(m, 0);
 }
 
-// The shipped bundle must load and solve most episodes. Measured: see docs/learned-models.md; the
-// threshold sits well below the measurement so that the test is not flaky across changes.
+// The shipped bundle must load and solve most episodes. Measured 99.5 % over 200 episodes (see
+// docs/learned-models.md); the threshold sits well below that so the test is not flaky.
 TEST(ShippedBundleTest, SolvesMostEpisodes) {
   auto model = LoadObservationModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v1", "floor");
   ASSERT_THAT(model, IsOk());
