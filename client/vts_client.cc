@@ -9,7 +9,6 @@
 
 #include <atomic>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -122,9 +121,7 @@ absl::Status Run() {
                          {"server_plan_ms_p50", summary.plan_ms_p50},
                          {"overhead_ms_p50", overhead},
                          {"decisions", round_trips.size()}};
-    std::ofstream out(json_path);
-    out << report.dump(2) << "\n";
-    if (!out) return absl::InternalError(absl::StrCat("failed to write '", json_path, "'"));
+    return eval::WriteJson(json_path, report);
   }
   return absl::OkStatus();
 }

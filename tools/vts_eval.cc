@@ -4,7 +4,6 @@
 //   vts-eval --domain floor --model oracle --planner vts --episodes 1000 --seed 1 --json out.json
 #include <atomic>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -131,9 +130,7 @@ absl::Status Run() {
                              {"likelihood", absl::GetFlag(FLAGS_likelihood)},
                              {"jobs", jobs},
                              {"runner", "vts-eval"}};
-    std::ofstream out(json_path);
-    out << eval::ToJson(summary, results, config).dump(2) << "\n";
-    if (!out) return absl::InternalError(absl::StrCat("failed to write '", json_path, "'"));
+    return eval::WriteJson(json_path, eval::ToJson(summary, results, config));
   }
   return absl::OkStatus();
 }

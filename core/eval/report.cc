@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 
 namespace vts::eval {
@@ -114,6 +116,14 @@ nlohmann::json ToJson(const Summary& s, const std::vector<EpisodeResult>& episod
   }
   j["per_episode"] = std::move(per_episode);
   return j;
+}
+
+absl::Status WriteJson(const std::string& path, const nlohmann::json& report) {
+  std::ofstream out(path);
+  out << report.dump(2) << "\n";
+  out.close();
+  if (!out) return absl::InternalError(absl::StrCat("failed to write '", path, "'"));
+  return absl::OkStatus();
 }
 
 std::string FormatTable(const std::string& row_label, const Summary& s) {

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "absl/status/status.h"
+
 #include "core/eval/episode_runner.h"
 
 namespace vts::eval {
@@ -33,6 +35,9 @@ Summary Summarize(const std::vector<EpisodeResult>& episodes);
 // `config` (domain, model, planner, seed, ...) is copied into the report as is.
 nlohmann::json ToJson(const Summary& summary, const std::vector<EpisodeResult>& episodes,
                       const nlohmann::json& config);
+
+// Writes `report` to `path`, pretty-printed; INTERNAL naming the path when that fails.
+absl::Status WriteJson(const std::string& path, const nlohmann::json& report);
 
 std::string FormatTable(const std::string& row_label, const Summary& summary);
 
