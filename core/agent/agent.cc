@@ -64,11 +64,15 @@ absl::Status Agent::Observe(std::optional<int> executed_action, const Observatio
     }
   }
   VTS_ASSIGN_OR_RETURN(Features features, model_->Encode(observation));
+  bool plausible = true;
   if (executed_action.has_value()) {
     filter_.ResampleIfDue(*last_features_, rng_, belief_);
-    filter_.Predict(*executed_action, belief_);
+    plausible = filter_.Predict(*executed_action, belief_);
   }
-  depleted_ = !filter_.Reweight(features, belief_);
+  if (plausible) plausible = filter_.Reweight(features, belief_);
+  // No particle explains the history any more: start over from what this observation suggests.
+  depleted_ = !plausible;
+  if (depleted_) filter_.Reseed(features, rng_, belief_);
   last_features_ = std::move(features);
   return absl::OkStatus();
 }

@@ -60,7 +60,8 @@ class Agent {
   const domain::Domain& domain() const { return *domain_; }
   const models::ObservationModel& model() const { return *model_; }
   const AgentOptions& options() const { return options_; }
-  bool depleted() const { return depleted_; }  // the last update found no plausible particle
+  // The last update found no plausible particle, and the belief was re-seeded from P(o).
+  bool depleted() const { return depleted_; }
 
  private:
   Agent(std::shared_ptr<const domain::Domain> domain,

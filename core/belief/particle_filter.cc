@@ -72,12 +72,30 @@ void ParticleFilter::ResampleIfDue(const Features& features, Rng& rng,
   belief.particles.SetUniformWeights();
 }
 
-void ParticleFilter::Predict(int action, ParticleBelief& belief) const {
+bool ParticleFilter::Predict(int action, ParticleBelief& belief) const {
   domain::TransitionOutcome outcome;
   StateMatrix moved;
   domain_.Transition(belief.particles.states, action, moved, outcome);
   belief.particles.states = std::move(moved);
   ++belief.step;
+  Eigen::VectorXf& w = belief.particles.weights;
+  float alive = 0.0f;
+  for (int i = 0; i < w.size(); ++i) {
+    if (outcome.terminal[i]) w[i] = 0.0f;
+    alive += w[i];
+  }
+  if (alive <= 0.0f) {
+    belief.particles.SetUniformWeights();
+    return false;
+  }
+  w /= alive;
+  return true;
+}
+
+void ParticleFilter::Reseed(const Features& features, Rng& rng, ParticleBelief& belief) const {
+  model_.Propose(features, options_.num_particles, rng, belief.particles.states);
+  belief.particles.weights.resize(options_.num_particles);
+  belief.particles.SetUniformWeights();
 }
 
 }  // namespace vts::belief

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/belief/particle_belief.h"
@@ -189,25 +191,59 @@ Observation LightDark::Sense(StateRow state, Rng& rng) const {
 }
 
 double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
-  // "Uncertainty collapses now": one particle, drawn by weight, stands for the truth and walks to
-  // the goal; the goal reward counts in proportion to how much of the belief agrees with it.
-  const int pick = belief::SampleByWeight(belief.weights, rng);
-  const float px = belief.states(pick, 0), py = belief.states(pick, 1);
+  (void)rng;  // the value is an expectation over every particle, not one draw
+  // "Uncertainty collapses now", averaged over the belief: each particle in turn stands for the
+  // truth and walks to the goal; the goal reward counts in proportion to how much of the belief
+  // agrees with it. Averaging (instead of drawing one particle by weight) removes most of the leaf
+  // noise that made the search wander between near-equal actions.
+  const int n = belief.size();
   const Rect& g = task_.goal;
-  // Steps to the goal rectangle: a diagonal move covers kStep on both axes, so the count is the
-  // Chebyshev distance (not the Euclidean one) over kStep.
-  const float gap_x = std::max({g.x - px, 0.0f, px - (g.x + g.width)});
-  const float gap_y = std::max({g.y - py, 0.0f, py - (g.y + g.height)});
-  const double steps = std::ceil(std::max(gap_x, gap_y) / kStep - 1e-4);
-  // Agreement in x only: an error in y is harmless at the pocket (walking south is blocked by its
-  // back wall, or stops short and keeps going), an x error of more than about half the pocket's
-  // width makes the same walk miss the pocket.
-  double near = 0.0;
-  for (int i = 0; i < belief.size(); ++i) {
-    if (std::fabs(belief.states(i, 0) - px) <= kAgreementRadius) near += belief.weights[i];
+  const bool pocket_goal = g.y + g.height <= Hallway::kBand + 1e-4f;
+  // Particles sorted by x with prefix sums of weight: the agreeing weight of each particle is two
+  // binary searches (O(n log n) per leaf instead of O(n²)).
+  thread_local std::vector<std::pair<float, double>> by_x;
+  thread_local std::vector<double> prefix;
+  by_x.resize(n);
+  for (int i = 0; i < n; ++i) by_x[i] = {belief.states(i, 0), belief.weights[i]};
+  std::sort(by_x.begin(), by_x.end());
+  prefix.assign(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + by_x[i].second;
+  const auto weight_within = [&](float px) {
+    const auto lo = std::lower_bound(by_x.begin(), by_x.end(), px - kAgreementRadius,
+                                     [](const auto& e, float v) { return e.first < v; });
+    const auto hi = std::upper_bound(by_x.begin(), by_x.end(), px + kAgreementRadius,
+                                     [](float v, const auto& e) { return v < e.first; });
+    return prefix[hi - by_x.begin()] - prefix[lo - by_x.begin()];
+  };
+  double value = 0.0;
+  for (int p = 0; p < n; ++p) {
+    const float w = belief.weights[p];
+    if (w <= 0.0f) continue;
+    const float px = belief.states(p, 0), py = belief.states(p, 1);
+    // Steps to the goal rectangle: a diagonal move covers kStep on both axes, so the count is the
+    // Chebyshev distance (not the Euclidean one) over kStep.
+    const float gap_x = std::max({g.x - px, 0.0f, px - (g.x + g.width)});
+    const float gap_y = std::max({g.y - py, 0.0f, py - (g.y + g.height)});
+    const double steps = std::ceil(std::max(gap_x, gap_y) / kStep - 1e-4);
+    // Agreement in x only: an error in y is harmless at the pocket (walking south is blocked by its
+    // back wall, or stops short and keeps going), an x error of more than about half the pocket's
+    // width makes the same walk miss the pocket.
+    const double near = weight_within(px);
+    double v = CollapsedRolloutValue(steps, spec_.discount, near - (1.0 - near));
+    if (pocket_goal && IsDark(py)) {
+      // Or localize first: walk north into the light (where images are clean), then to the
+      // pocket, trusting the belief to kLightAgreement once there. Without this option the leaf
+      // values never reward the detour that information gathering needs.
+      const double up = std::ceil((kDarkY - py) / kStep + 1e-4);
+      const double top = py + up * kStep;
+      const double down = std::ceil((top - (g.y + g.height)) / kStep - 1e-4);
+      const double light_steps = std::max(up + down, std::ceil(gap_x / kStep - 1e-4));
+      v = std::max(v, CollapsedRolloutValue(light_steps, spec_.discount, kLightAgreement));
+    }
+    value += w * v;
   }
-  const double agreement = near - (1.0 - near);
-  return CollapsedRolloutValue(steps, spec_.discount, agreement);
+  const double total = prefix[n];
+  return total > 0.0 ? value / total : value;
 }
 
 bool LightDark::IsTerminal(StateRow state) const { return task_.goal.Contains(state[0], state[1]); }

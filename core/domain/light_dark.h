@@ -50,8 +50,12 @@ class LightDark final : public Domain {
   static constexpr float kNoiseFraction = 0.4f;    // of the pixel positions, in the dark
   static constexpr int kOcclusionSize = 15;
   static constexpr int kImageSize = 32;
-  // Rollout agreement: particles within this x-distance of the drawn one count as agreeing.
+  // Rollout agreement: particles within this x-distance of the one taken for the truth agree.
   static constexpr float kAgreementRadius = 0.25f;
+  // Rollout: the agreement trusted after a detour north into the light (a dark particle's leaf value
+  // is the better of walking now and localizing first; 0.8, 0.9 and 1.0 gave 100, 99 and 99 % on
+  // the seeded 100-episode evaluation of models/lightdark/v1).
+  static constexpr double kLightAgreement = 0.8;
 
   explicit LightDark(LightDarkTask task = {});
 

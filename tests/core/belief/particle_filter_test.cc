@@ -114,6 +114,32 @@ TEST_F(ParticleFilterTest, PredictMovesEveryParticleAndCountsSteps) {
   EXPECT_EQ(b.step, 1);
 }
 
+TEST_F(ParticleFilterTest, PredictDropsParticlesThatReachedTheGoal) {
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.states << 1.97f, 0.3f, 1.0f, 0.3f;  // the first one enters the goal (2, 0.25)
+  b.particles.weights << 0.75f, 0.25f;
+  EXPECT_TRUE(filter_.Predict(0, b));  // east
+  EXPECT_FLOAT_EQ(b.particles.weights[0], 0.0f);
+  EXPECT_FLOAT_EQ(b.particles.weights[1], 1.0f);
+  // When every particle reaches the goal while the episode goes on, none is left.
+  b.particles.states << 1.97f, 0.3f, 1.97f, 0.25f;
+  b.particles.SetUniformWeights();
+  EXPECT_FALSE(filter_.Predict(0, b));
+  EXPECT_FLOAT_EQ(b.particles.weights[0], 0.5f);
+}
+
+TEST_F(ParticleFilterTest, ReseedDrawsEveryParticleFromTheProposer) {
+  Rng rng(8);
+  ParticleBelief b = filter_.Initialize(rng);
+  Features o(4);
+  o << 1.5f, 0.25f, 0.5f, 0.25f;
+  filter_.Reseed(o, rng, b);
+  ASSERT_EQ(b.particles.size(), 100);
+  for (int i = 0; i < 100; ++i) EXPECT_NEAR(b.particles.states(i, 0), 1.5f, 0.05f);
+  EXPECT_FLOAT_EQ(b.particles.weights[99], 0.01f);
+}
+
 TEST(FilterOptionsTest, Validate) {
   FilterOptions o;
   o.num_particles = 0;

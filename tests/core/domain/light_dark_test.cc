@@ -129,6 +129,19 @@ TEST(LightDarkTest, TransitionRewardsShapingAndTerminalMask) {
   EXPECT_THAT(out(3, 2), FloatNear(6 * kPi / 4, 1e-5));
 }
 
+TEST(LightDarkTest, GoalOverrideMakesTheDefaultPocketOrdinarySpace) {
+  StateMatrix in(1, 3);
+  in.row(0) = Eigen::RowVector3f(4.2f, 0.1f, 3 * kPi / 2);
+  StateMatrix out;
+  TransitionOutcome outcome;
+  LightDarkTask task;
+  task.goal = Rect{6.5f, 0.0f, 0.5f, 0.25f};
+  const LightDark other(task);
+  other.Transition(in.topRows(1), kSouth, out, outcome);
+  EXPECT_FLOAT_EQ(out(0, 0), 4.2f);  // blocked by the arena's south edge
+  EXPECT_FLOAT_EQ(out(0, 1), 0.1f);
+}
+
 TEST(LightDarkTest, ExtraTrapsAndGoalOverride) {
   LightDarkTask task;
   task.extra_traps.push_back(Rect{2.0f, 0.5f, 0.5f, 0.5f});
@@ -185,18 +198,33 @@ TEST(LightDarkTest, StartDistributionBounds) {
 TEST(LightDarkTest, RolloutValueRewardsAConcentratedBelief) {
   const LightDark ld;
   Rng rng(1);
-  ParticleSet tight, spread;
+  ParticleSet tight, spread, spread_light;
   tight.Resize(10, 3);
   spread.Resize(10, 3);
+  spread_light.Resize(10, 3);
   for (int i = 0; i < 10; ++i) {
     tight.states.row(i) = Eigen::RowVector3f(4.25f, 0.35f, 0.0f);  // one step from the goal
     spread.states.row(i) = Eigen::RowVector3f(0.8f * i + 0.2f, 0.35f, 0.0f);
+    spread_light.states.row(i) = Eigen::RowVector3f(0.8f * i + 0.2f, 1.0f, 0.0f);
   }
   tight.SetUniformWeights();
   spread.SetUniformWeights();
-  // n = 1 step: -1 + 0.99·100·1.
+  spread_light.SetUniformWeights();
+  // n = 1 step: -1 + 0.99·100·1 (walking straight beats the detour to the light).
   EXPECT_NEAR(ld.RolloutValue(tight, rng), -1.0 + 99.0, 1e-4);  // float weights
-  for (int k = 0; k < 20; ++k) EXPECT_LT(ld.RolloutValue(spread, rng), 0.0);
+  // In the light there is no better option than walking: a spread belief is worth little.
+  EXPECT_LT(ld.RolloutValue(spread_light, rng), 0.0);
+  // In the dark a spread belief is worth the detour north into the light, then the walk, at
+  // kLightAgreement: positive, but below the concentrated belief.
+  const double v = ld.RolloutValue(spread, rng);
+  EXPECT_GT(v, 0.0);
+  EXPECT_LT(v, ld.RolloutValue(tight, rng) - 20.0);
+  // Deterministic (an expectation over the particles, not a draw), and closer to the light is
+  // worth more.
+  EXPECT_EQ(ld.RolloutValue(spread, rng), v);
+  ParticleSet north = spread;
+  north.states.col(1).setConstant(0.55f);
+  EXPECT_GT(ld.RolloutValue(north, rng), v);
 }
 
 TEST(LightDarkTest, GreedyActionWalksToThePocket) {
