@@ -6,15 +6,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/belief/particle_belief.h"
+#include "core/domain/compass.h"
 
 namespace vts::domain {
-namespace {
-
-// Same order in every domain: E, NE, N, NW, W, SW, S, SE.
-constexpr std::array<std::array<int, 2>, 8> kCompass{
-    {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}}};
-
-}  // namespace
 
 FloorPositioning::FloorPositioning(FloorTask task) : task_(std::move(task)) {
   traps_ = {Disc{0.0f, 0.25f, kRadius}, Disc{2.0f, 0.75f, kRadius}};
@@ -173,17 +167,7 @@ int FloorPositioning::GreedyAction(const ParticleSet& belief) const {
   const Disc& goal = task_.goals[upper_weight > 0.5 ? 1 : 0];
   const Eigen::RowVectorXf mean = belief.Mean();
   const float dx = goal.x - mean[0], dy = goal.y - mean[1];
-  int best = 0;
-  float best_cos = -std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 8; ++a) {
-    const float ax = actions_[a][0], ay = actions_[a][1];
-    const float c = (ax * dx + ay * dy) / std::hypot(ax, ay);
-    if (c > best_cos) {
-      best_cos = c;
-      best = a;
-    }
-  }
-  return best;
+  return BestAlignedAction(dx, dy);
 }
 
 }  // namespace vts::domain

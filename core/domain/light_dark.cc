@@ -14,13 +14,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/belief/particle_belief.h"
+#include "core/domain/compass.h"
 
 namespace vts::domain {
 namespace {
 
-// Same order in every domain: E, NE, N, NW, W, SW, S, SE.
-constexpr std::array<std::array<int, 2>, 8> kCompass{
-    {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}}};
 constexpr double kPi = 3.14159265358979323846;
 
 int CompassIndex(int sx, int sy) {
@@ -278,17 +276,7 @@ int LightDark::GreedyAction(const ParticleSet& belief) const {
     }
     return CompassIndex(0, -1);
   }
-  int best = 0;
-  float best_cos = -std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 8; ++a) {
-    const float ax = actions_[a][0], ay = actions_[a][1];
-    const float c = (ax * dx + ay * dy) / std::hypot(ax, ay);
-    if (c > best_cos) {
-      best_cos = c;
-      best = a;
-    }
-  }
-  return best;
+  return BestAlignedAction(dx, dy);
 }
 
 double LightDark::BeliefError(StateRow belief_mean, StateRow true_state) const {
