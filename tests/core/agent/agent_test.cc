@@ -5,6 +5,7 @@
 
 #include "core/domain/floor_positioning.h"
 #include "core/models/floor_oracle_model.h"
+#include "tests/testing/corridor.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::agent {
@@ -72,6 +73,24 @@ TEST(AgentTest, SameSeedSameDecisions) {
   ASSERT_THAT(pb, IsOk());
   EXPECT_EQ(pa->action, pb->action);
   EXPECT_EQ(pa->belief_nodes, pb->belief_nodes);
+}
+
+TEST(AgentTest, BeliefThatCannotExplainTheHistoryIsReseededFromTheProposer) {
+  // Every corridor particle starts at x = 2; "right" takes them all into the goal x = 3. An episode
+  // that goes on after that contradicts the whole belief, so the agent starts over from P(o).
+  auto agent = Agent::Create(std::make_shared<vts::testing::Corridor>(),
+                             std::make_shared<vts::testing::CorridorModel>(), AgentOptions{});
+  ASSERT_THAT(agent, IsOk());
+  (*agent)->Reset(1);
+  ASSERT_THAT((*agent)->Observe(std::nullopt, Observation::FromValues({2.0f})), IsOk());
+  EXPECT_FALSE((*agent)->depleted());
+  ASSERT_THAT((*agent)->Observe(1, Observation::FromValues({-4.0f})), IsOk());
+  EXPECT_TRUE((*agent)->depleted());
+  const ParticleSet& p = (*agent)->belief().particles;
+  ASSERT_EQ(p.size(), 100);
+  EXPECT_FLOAT_EQ(p.states(42, 0), -4.0f);  // the corridor proposer returns the observed x
+  EXPECT_FLOAT_EQ(p.weights[42], 0.01f);
+  EXPECT_EQ((*agent)->belief().step, 1);
 }
 
 TEST(AgentTest, CreateValidates) {

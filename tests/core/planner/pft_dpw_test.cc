@@ -9,6 +9,7 @@
 
 #include "core/domain/floor_positioning.h"
 #include "core/models/floor_oracle_model.h"
+#include "tests/testing/corridor.h"
 #include "tests/testing/status_matchers.h"
 
 // Counts heap allocations so that a test can show the search does not allocate per simulation.
@@ -26,71 +27,12 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace vts::planner {
 namespace {
 
+using vts::testing::Corridor;
+using vts::testing::CorridorModel;
+
 using ::testing::HasSubstr;
 using vts::testing::IsOk;
 using vts::testing::StatusIs;
-
-// A corridor x ∈ ℝ with two actions: 0 moves left (-1 per step), 1 moves right; reaching x ≥ 3
-// pays +100 and ends. From x = 2 the best action is plainly "right".
-class Corridor final : public domain::Domain {
- public:
-  Corridor() {
-    spec_.name = "corridor";
-    spec_.state_dim = 1;
-    spec_.num_actions = 2;
-    spec_.action_dim = 1;
-    spec_.observation_dim = 1;
-    spec_.state_lower = Eigen::VectorXf::Constant(1, -10);
-    spec_.state_upper = Eigen::VectorXf::Constant(1, 10);
-  }
-  const domain::DomainSpec& spec() const override { return spec_; }
-  void SampleInitialStates(Rng&, int n, StateMatrix& out) const override {
-    out.setConstant(n, 1, 2.0f);
-  }
-  Eigen::VectorXf ActionVector(int a) const override {
-    return Eigen::VectorXf::Constant(1, a == 0 ? -1.0f : 1.0f);
-  }
-  void Transition(const StateMatrix& in, int a, StateMatrix& out,
-                  domain::TransitionOutcome& outcome) const override {
-    out = in.array() + (a == 0 ? -1.0f : 1.0f);
-    outcome.Resize(static_cast<int>(in.rows()));
-    for (int i = 0; i < in.rows(); ++i) {
-      outcome.terminal[i] = out(i, 0) >= 3.0f;
-      outcome.rewards[i] = outcome.terminal[i] ? 100.0f : -1.0f;
-    }
-  }
-  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> s, int a) const override {
-    s[0] += a == 0 ? -1.0f : 1.0f;
-    return {s[0] >= 3.0f ? 100.0 : 0.0, s[0] >= 3.0f, false};
-  }
-  Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
-  double RolloutValue(const ParticleSet&, Rng&) const override { return 0.0; }
-  bool IsTerminal(StateRow s) const override { return s[0] >= 3.0f; }
-  absl::Status ValidateObservation(const Observation&) const override { return absl::OkStatus(); }
-  int GreedyAction(const ParticleSet&) const override { return 0; }
-
- private:
-  domain::DomainSpec spec_;
-};
-
-// Perfect sensing of x.
-class CorridorModel final : public models::ObservationModel {
- public:
-  const models::ObservationModelSpecs& specs() const override { return specs_; }
-  absl::StatusOr<Features> Encode(const Observation& o) const override {
-    return Eigen::VectorXf::Constant(1, o.values[0]);
-  }
-  void Density(const Features& f, const StateMatrix& s, Eigen::VectorXf& out) const override {
-    out = -(s.col(0).array() - f[0]).square().matrix();
-  }
-  void Propose(const Features& f, int n, Rng&, StateMatrix& out) const override {
-    out.setConstant(n, 1, f[0]);
-  }
-  void Generate(StateRow s, Rng&, Features& out) const override { out.setConstant(1, s[0]); }
-
- private:
-  models::ObservationModelSpecs specs_{"corridor-oracle", "corridor", 1, 1, false};
-};
 
 ParticleSet CorridorRoot() {
   ParticleSet root;
