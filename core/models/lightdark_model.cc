@@ -222,13 +222,8 @@ void LightDarkModel::Propose(const Features& features, int n, Rng& rng, StateMat
   const float theta = heading * static_cast<float>(M_PI / 4.0);
   const int e_dim = p_obs_.output_dim(), width = e_dim + arch_.noise_dim;
   const float* e = p_obs_.Forward(f, arch_.feature_dim(), 1, s.mlp);
-  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
-  for (int i = 0; i < n; ++i) {
-    float* row = s.input.data() + static_cast<size_t>(i) * width;
-    std::copy(e, e + e_dim, row);
-    for (int k = 0; k < arch_.noise_dim; ++k) row[e_dim + k] = static_cast<float>(rng.Normal());
-  }
-  const float* y = p_joint_.Forward(s.input.data(), width, n, s.mlp);
+  const float* y = p_joint_.Forward(
+      FillEmbeddingWithNoise(e, e_dim, arch_.noise_dim, n, rng, s.input), width, n, s.mlp);
   const int stride = p_joint_.output_stride();
   using domain::Hallway;
   for (int i = 0; i < n; ++i) {

@@ -158,6 +158,18 @@ absl::Status Mlp::AddLayer(const std::vector<float>& weight, const std::vector<f
   return absl::OkStatus();
 }
 
+float* FillEmbeddingWithNoise(const float* e, int e_dim, int noise_dim, int n, Rng& rng,
+                              std::vector<float>& buffer) {
+  const int width = e_dim + noise_dim;
+  if (buffer.size() < static_cast<size_t>(n) * width) buffer.resize(static_cast<size_t>(n) * width);
+  for (int i = 0; i < n; ++i) {
+    float* row = buffer.data() + static_cast<size_t>(i) * width;
+    std::copy(e, e + e_dim, row);
+    for (int k = 0; k < noise_dim; ++k) row[e_dim + k] = static_cast<float>(rng.Normal());
+  }
+  return buffer.data();
+}
+
 const float* Mlp::Forward(const float* input, int input_stride, int n, MlpScratch& scratch) const {
   const size_t needed = static_cast<size_t>(std::max(n, 1)) * max_width_;
   if (scratch.a.size() < needed) scratch.a.resize(needed);

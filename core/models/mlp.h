@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/util/rng.h"
 
 namespace vts::models {
 
@@ -20,6 +21,11 @@ enum class Activation { kNone, kRelu, kLeakyRelu };  // LeakyReLU slope 0.2 (the
 struct MlpScratch {
   std::vector<float> a, b;
 };
+
+// The proposers' input batch: `n` rows of [e (e_dim values), ε ~ N(0, I_noise_dim)], written to
+// `buffer` (grown as needed), noise drawn row by row from `rng`. Returns the first row.
+float* FillEmbeddingWithNoise(const float* e, int e_dim, int noise_dim, int n, Rng& rng,
+                              std::vector<float>& buffer);
 
 class Mlp {
  public:

@@ -281,13 +281,8 @@ void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatr
   float o_norm[4];
   for (int k = 0; k < 4; ++k) o_norm[k] = features[m_dim + k];
   const float* e = p_obs_.Forward(o_norm, 4, 1, s.mlp);
-  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
-  for (int i = 0; i < n; ++i) {
-    float* row = s.input.data() + static_cast<size_t>(i) * width;
-    std::copy(e, e + e_dim, row);
-    for (int k = 0; k < arch_.noise_dim; ++k) row[e_dim + k] = static_cast<float>(rng.Normal());
-  }
-  const float* y = p_joint_.Forward(s.input.data(), width, n, s.mlp);
+  const float* y = p_joint_.Forward(
+      FillEmbeddingWithNoise(e, e_dim, arch_.noise_dim, n, rng, s.input), width, n, s.mlp);
   const int stride = p_joint_.output_stride();
   using domain::FloorPositioning;
   for (int i = 0; i < n; ++i) {
