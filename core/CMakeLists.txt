@@ -9,6 +9,7 @@ add_library(vts_core
   domain/floor_positioning.cc
   models/floor_oracle_model.cc
   models/oracle_factory.cc
+  models/timed_observation_model.cc
   planner/pft_dpw.cc
   planner/planner_options.cc
   planner/search_tree.cc

@@ -1,8 +1,9 @@
 // File: main.cc
 // vts-server: hosts planning sessions over gRPC. Flags → ServiceOptions; starts the server with
 // health (NOT_SERVING) and optional reflection, loads and warms every model, turns SERVING, and on
-// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions, in-flight calls finish within
-// --drain_timeout_s, exit 0.
+// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions; live sessions keep being served for up to
+// --drain_sessions_s (until the last one closes or expires, or a second signal), then in-flight
+// calls finish within --drain_timeout_s; exit 0.
 //
 //   vts-server --listen 127.0.0.1:50051 --models models --metrics_port 9464
 #include <prometheus/exposer.h>
@@ -32,6 +33,9 @@ ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
 ABSL_FLAG(int, queue_capacity, 64, "queued requests beyond which calls get RESOURCE_EXHAUSTED");
 ABSL_FLAG(double, drain_timeout_s, 10, "on SIGTERM, time in-flight calls get to finish");
+ABSL_FLAG(double, drain_sessions_s, 0,
+          "on SIGTERM, time live sessions keep being served before the server stops (new sessions "
+          "are refused; ends early when none is left or on a second signal)");
 ABSL_FLAG(bool, reflection, false, "enable gRPC server reflection");
 ABSL_FLAG(int, max_message_mb, 4, "maximum gRPC message size in MiB");
 ABSL_FLAG(bool, log_requests, true, "one JSON line per request on stderr");
@@ -77,6 +81,27 @@ sigset_t StopSignals() {
   return set;
 }
 
+std::chrono::milliseconds FlagMs(double seconds) {
+  return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000));
+}
+
+// The session grace of a drain: live sessions may finish their episodes while new ones are refused.
+void WaitForSessionsToEnd(vts::server::PlanningService& service, const sigset_t& stop_signals) {
+  const auto until =
+      std::chrono::steady_clock::now() + FlagMs(absl::GetFlag(FLAGS_drain_sessions_s));
+  const timespec poll{0, 50'000'000};
+  while (std::chrono::steady_clock::now() < until) {
+    const int live = service.sessions().size();
+    if (live == 0) return;
+    if (sigtimedwait(&stop_signals, nullptr, &poll) > 0) {
+      Log("draining", absl::StrCat("second signal; ", live, " live sessions end now"));
+      return;
+    }
+  }
+  Log("draining", absl::StrCat("session grace over; ", service.sessions().size(),
+                               " live sessions end now"));
+}
+
 absl::Status Run() {
   const sigset_t stop_signals = StopSignals();
   using namespace vts::server;
@@ -86,8 +111,7 @@ absl::Status Run() {
 
   ServiceOptions options;
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
-  options.idle_timeout =
-      std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_idle_timeout_s) * 1000));
+  options.idle_timeout = FlagMs(absl::GetFlag(FLAGS_idle_timeout_s));
   options.workers = absl::GetFlag(FLAGS_workers);
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.log_requests = absl::GetFlag(FLAGS_log_requests);
@@ -140,8 +164,12 @@ absl::Status Run() {
   Log("draining", absl::StrCat("signal ", signal_number));
   running->SetServing(false);
   service->StartDraining();
-  const auto drain =
-      std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_drain_timeout_s) * 1000));
+  WaitForSessionsToEnd(*service, stop_signals);
+  // Further stop signals must not end the process half-way through its drain (a thread that
+  // gRPC's or the metrics server's libraries started could receive them).
+  signal(SIGTERM, SIG_IGN);
+  signal(SIGINT, SIG_IGN);
+  const auto drain = FlagMs(absl::GetFlag(FLAGS_drain_timeout_s));
   running->server->Shutdown(std::chrono::system_clock::now() + drain);
   service->Shutdown();
   running->server->Wait();

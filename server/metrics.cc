@@ -31,6 +31,9 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
   queue_wait_ = Stage(*registry_, "vts_queue_wait_seconds", "Time a request waited for a worker");
   belief_update_ = Stage(*registry_, "vts_belief_update_seconds", "Particle filter update time");
   tree_search_ = Stage(*registry_, "vts_tree_search_seconds", "PFT-DPW search time per decision");
+  network_inference_ =
+      Stage(*registry_, "vts_network_inference_seconds",
+            "Observation-model time (Z, P, G) per belief update or decision, also counted in those");
   active_ = &prometheus::BuildGauge()
                  .Name("vts_sessions_active")
                  .Help("Live sessions")

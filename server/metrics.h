@@ -1,9 +1,10 @@
 // File: metrics.h
 // ServiceMetrics: the Prometheus metrics of the planning service (prometheus-cpp, pulled by an
 // Exposer that main.cc binds to --metrics_port): requests by method and code, request latency, and
-// latency split into queue wait, belief update and tree search; active, expired and rejected
-// sessions. Network inference is inside belief update / tree search (the Agent does not time it
-// separately). Every method is thread safe.
+// latency split into queue wait, belief update, network inference and tree search; active, expired
+// and rejected sessions. Network inference (every observation-model call, timed by
+// models::TimedObservationModel) is also part of the belief-update and tree-search times it
+// happened in. Every method is thread safe.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -28,6 +29,7 @@ class ServiceMetrics {
   void ObserveQueueWait(double seconds) { queue_wait_->Observe(seconds); }
   void ObserveBeliefUpdate(double seconds) { belief_update_->Observe(seconds); }
   void ObserveTreeSearch(double seconds) { tree_search_->Observe(seconds); }
+  void ObserveNetworkInference(double seconds) { network_inference_->Observe(seconds); }
   void SetActiveSessions(int n) { active_->Set(n); }
   void AddExpiredSessions(int n) { expired_->Increment(n); }
   void AddRejectedSession() { rejected_->Increment(); }
@@ -39,6 +41,7 @@ class ServiceMetrics {
   prometheus::Histogram* queue_wait_;
   prometheus::Histogram* belief_update_;
   prometheus::Histogram* tree_search_;
+  prometheus::Histogram* network_inference_;
   prometheus::Gauge* active_;
   prometheus::Counter* expired_;
   prometheus::Counter* rejected_;

@@ -10,6 +10,7 @@
 #include "core/agent/agent.h"
 #include "core/domain/domain_factory.h"
 #include "core/models/model_loader.h"
+#include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
 
 namespace vts::server {
@@ -42,7 +43,8 @@ absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
   ModelEntry entry;
   entry.name = source.name;
   entry.domain_name = source.domain;
-  VTS_ASSIGN_OR_RETURN(entry.model, source.load());
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const models::ObservationModel> model, source.load());
+  entry.model = std::make_shared<models::TimedObservationModel>(std::move(model));
   VTS_ASSIGN_OR_RETURN(std::unique_ptr<domain::Domain> d, domain::MakeDomain(source.domain));
   entry.default_domain = std::move(d);
 

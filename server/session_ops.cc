@@ -6,6 +6,7 @@
 #include "server/session_ops.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
 #include "server/proto_convert.h"
 
@@ -81,9 +82,13 @@ absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
                            const Observation& observation, ServiceMetrics& metrics,
                            v1::ObserveResponse* response) {
   const auto start = std::chrono::steady_clock::now();
+  models::InferenceClock::Take();
   VTS_RETURN_IF_ERROR(session.agent->Observe(executed_action, observation));
   const auto elapsed = std::chrono::steady_clock::now() - start;
+  const double inference = Seconds(models::InferenceClock::Take());
   metrics.ObserveBeliefUpdate(Seconds(elapsed));
+  metrics.ObserveNetworkInference(inference);
+  response->set_inference_ms(inference * 1e3);
   response->set_step(session.agent->belief().step);
   response->set_depleted(session.agent->depleted());
   response->set_update_ms(Seconds(elapsed) * 1e3);
@@ -104,12 +109,16 @@ absl::Status PlanLocked(Session& session, PlanSetup setup, planner::PlannerWorks
     restore = agent.options().planner;
     VTS_RETURN_IF_ERROR(agent.SetPlannerOptions(setup.override_options->planner));
   }
+  models::InferenceClock::Take();
   absl::StatusOr<planner::PlanResult> plan = agent.Plan(setup.stop, workspace);
+  const double inference = Seconds(models::InferenceClock::Take());
   // The override is for this decision only; the saved options were valid, so this cannot fail.
   if (restore.has_value()) agent.SetPlannerOptions(*restore).IgnoreError();
   if (!plan.ok()) return plan.status();
   metrics.ObserveTreeSearch(std::chrono::duration<double>(plan->elapsed).count());
+  metrics.ObserveNetworkInference(inference);
   PlanToProto(*plan, agent.domain().ActionVector(plan->action), response);
+  response->mutable_diagnostics()->set_inference_ms(inference * 1e3);
   return absl::OkStatus();
 }
 

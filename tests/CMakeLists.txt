@@ -17,6 +17,7 @@ vts_add_test(core/domain/floor_positioning_test)
 vts_add_test(core/belief/particle_filter_test)
 vts_add_test(core/planner/pft_dpw_test)
 vts_add_test(core/models/floor_oracle_model_test)
+vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
 

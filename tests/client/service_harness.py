@@ -83,22 +83,34 @@ class Server:
         return open(self.log_path).read()
 
 
+def compare_actions(remote_json, local_json, episodes, what):
+    remote, local = json.load(open(remote_json)), json.load(open(local_json))
+    if len(remote["per_episode"]) != episodes or len(local["per_episode"]) != episodes:
+        fail(f"{what}: expected {episodes} episodes in both reports")
+    for r, l in zip(remote["per_episode"], local["per_episode"]):
+        if r["actions"] != l["actions"]:
+            fail(f"{what}, episode {r.get('episode')}: remote actions differ from in-process")
+    print(f"{what}: remote == in-process for {episodes} episodes; service:", remote["service"])
+    return remote
+
+
 def scenario_client(args, workdir):
     config = os.path.join(workdir, "server.json")  # also exercises --config
     with open(config, "w") as f:
         json.dump({"log_requests": False, "workers": 1, "reflection": True}, f)
     server = Server(args, workdir, "--config", config)
-    client_json, eval_json = os.path.join(workdir, "client.json"), os.path.join(workdir, "eval.json")
-    common = ["--episodes", "3", "--seed", "5", "--json"]
-    run([args.client_bin, "--server", server.address, "--concurrency", "2", *common, client_json])
-    run([args.eval_bin, *common, eval_json])
-    remote, local = json.load(open(client_json)), json.load(open(eval_json))
-    for r, l in zip(remote["per_episode"], local["per_episode"]):
-        if r["actions"] != l["actions"]:
-            fail(f"episode {r.get('episode')}: remote actions differ from in-process")
-    if len(remote["per_episode"]) != 3 or "overhead_ms_p50" not in remote["service"]:
-        fail("vts-client JSON lacks episodes or the service section")
-    print("remote == in-process for 3 episodes; service:", remote["service"])
+    for what, remote_model, local_model, episodes in [
+            ("oracle", "floor/oracle", "oracle", 3),
+            ("learned floor/v1", "floor/v1", os.path.join(args.models, "floor", "v1"), 3)]:
+        client_json = os.path.join(workdir, f"client.{episodes}.{remote_model.replace('/', '_')}.json")
+        eval_json = os.path.join(workdir, "eval." + os.path.basename(client_json)[len("client."):])
+        common = ["--episodes", str(episodes), "--seed", "5", "--json"]
+        run([args.client_bin, "--server", server.address, "--model", remote_model,
+             "--concurrency", "2", *common, client_json])
+        run([args.eval_bin, "--model", local_model, *common, eval_json])
+        remote = compare_actions(client_json, eval_json, episodes, what)
+        if "overhead_ms_p50" not in remote["service"]:
+            fail("vts-client JSON lacks the service section")
     server.stop()
 
 
@@ -130,12 +142,16 @@ def scenario_python(args, workdir):
 
 def scenario_drain(args, workdir):
     metrics_port = free_port()
-    server = Server(args, workdir, "--metrics_port", str(metrics_port))
+    server = Server(args, workdir, "--metrics_port", str(metrics_port), "--drain_sessions_s", "30")
     text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
-    if b"vts_sessions_active" not in text:
-        fail("metrics endpoint lacks vts_sessions_active")
+    for name in [b"vts_sessions_active", b"vts_network_inference_seconds_count",
+                 b"vts_tree_search_seconds_count", b"vts_queue_wait_seconds_count"]:
+        if name not in text:
+            fail(f"metrics endpoint lacks {name.decode()}")
+    load_json = os.path.join(workdir, "drain_load.json")
     load = subprocess.Popen([args.loadgen_bin, "--server", server.address, "--concurrency", "2",
-                             "--warmup_s", "0", "--measure_s", "3", "--queries", "2000"],
+                             "--warmup_s", "0", "--measure_s", "4", "--queries", "2000",
+                             "--json", load_json],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Wait until requests are in flight; on a loaded machine the first may take a while.
     counted = b'vts_requests_total{code="OK",method="ObserveAndPlan"}'
@@ -146,9 +162,29 @@ def scenario_drain(args, workdir):
         text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
     if counted not in text:
         fail("metrics lack request counts by method and code")
-    log = server.stop(expect_rc=0)
+    # SIGTERM while the load's two sessions are live: they keep being served (session grace),
+    # a new session is refused, and the server exits soon after the load closes its sessions.
+    server.proc.send_signal(signal.SIGTERM)
+    signalled = time.monotonic()
+    time.sleep(0.5)
+    refused = subprocess.run([args.loadgen_bin, "--server", server.address, "--concurrency", "1",
+                              "--warmup_s", "0", "--measure_s", "0.5", "--json",
+                              os.path.join(workdir, "drain_new.json")],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+    print(refused.stdout)
+    codes = json.load(open(os.path.join(workdir, "drain_new.json")))["rpcs"].get("Reset", {})
+    if codes.get("codes", {}).get("UNAVAILABLE", 0) < 1 or codes.get("ok", 0) != 0:
+        fail(f"a new session during the drain should get UNAVAILABLE, got {codes}")
     load_out, _ = load.communicate(timeout=60)
     print(load_out)
+    report = json.load(open(load_json))["rpcs"]["ObserveAndPlan"]
+    if set(report["codes"]) != {"OK"}:
+        fail(f"live sessions were not served during the drain: {report['codes']}")
+    log = server.stop(expect_rc=0)
+    waited = time.monotonic() - signalled
+    if waited > 20:
+        fail(f"the server took {waited:.1f} s to stop after its sessions closed (grace 30 s)")
+    print(f"stopped {waited:.1f} s after SIGTERM; the load's sessions were served throughout")
     if '"event":"draining"' not in log or '"event":"stopped"' not in log:
         fail("server log lacks the draining/stopped events")
     if '"rpc":"ObserveAndPlan"' not in log:

@@ -42,6 +42,9 @@ TEST(PlanningServiceTest, EveryRpcOnTheHappyPath) {
   EXPECT_GT(plan.diagnostics().belief_nodes(), 1);
   EXPECT_FALSE(plan.diagnostics().root_actions().empty());
   EXPECT_FALSE(plan.diagnostics().truncated());
+  // The model's share of the search is timed apart (every simulation calls G and Z).
+  EXPECT_GT(plan.diagnostics().inference_ms(), 0.0);
+  EXPECT_LE(plan.diagnostics().inference_ms(), plan.diagnostics().elapsed_ms());
 
   grpc::ClientContext ctx;
   v1::ObserveAndPlanRequest req;
@@ -52,6 +55,8 @@ TEST(PlanningServiceTest, EveryRpcOnTheHappyPath) {
   ASSERT_TRUE(stub.ObserveAndPlan(&ctx, req, &both).ok());
   EXPECT_EQ(both.observe().step(), 1);
   EXPECT_EQ(both.observe().belief_mean_size(), 2);
+  EXPECT_GT(both.observe().inference_ms(), 0.0);
+  EXPECT_LE(both.observe().inference_ms(), both.observe().update_ms());
 
   const v1::GetBeliefResponse belief = Belief(stub, id);
   EXPECT_EQ(belief.step(), 1);
