@@ -1,2 +1,5 @@
 add_executable(vts-eval vts_eval.cc)
 target_link_libraries(vts-eval PRIVATE vts_eval vts_models vts_warnings absl::flags absl::flags_parse)
+add_executable(vts-localization vts_localization.cc)
+target_link_libraries(vts-localization PRIVATE vts_core vts_models vts_warnings absl::flags
+                      absl::flags_parse)

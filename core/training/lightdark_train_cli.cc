@@ -18,7 +18,9 @@ constexpr char kUsage[] = R"(usage: vts-train --domain lightdark --out DIR [flag
   --zp-steps N, --g-steps N
   --batch B (64)      --particles K (16)      --zp-lr X (1e-3)   --g-lr X (1e-3)  --g-beta X (1)
   --pool N (16384)    --refresh N (16)        pre-rendered images, re-rendered per step
-  --uniform-negatives X (0)  share of negatives at uniform free positions (0: spec objective)
+  --uniform-negatives X (1)     share of perturbed negatives moved to uniform free positions
+  --proposal-negatives X (0)    weight of P's proposals among Z's negatives
+                                (the spec's objective: --uniform-negatives 0 --proposal-negatives 0.5)
   --wrong-heading X (0.25)   share of negatives given a wrong heading
   --arch slim|reference   network sizes (slim; reference = the spec's GPU sizes)
   --threads T (1)     --checkpoint-every N (1000)   --quiet
@@ -76,6 +78,7 @@ int LightDarkTrainMain(int argc, char** argv) {
     else if (arg == "g-lr") ok = absl::SimpleAtod(value, &o.g_lr);
     else if (arg == "g-beta") ok = absl::SimpleAtod(value, &o.g_beta);
     else if (arg == "uniform-negatives") ok = absl::SimpleAtod(value, &o.uniform_negatives);
+    else if (arg == "proposal-negatives") ok = absl::SimpleAtod(value, &o.proposal_negatives);
     else if (arg == "wrong-heading") ok = absl::SimpleAtod(value, &o.wrong_heading);
     else if (arg == "pool") ok = absl::SimpleAtoi(value, &o.pool);
     else if (arg == "refresh") ok = absl::SimpleAtoi(value, &o.refresh);

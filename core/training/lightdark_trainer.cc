@@ -1,8 +1,9 @@
 // File: lightdark_trainer.cc
 // The Light-Dark training loop. Phase 1 (Z/P): per step a P step (make Z believe P's proposals,
 // paired with the true heading since P proposes (x, y) only), then a Z step on true pairs vs
-// perturbed particles and detached proposals, plus the heading classifier's cross-entropy on the
-// shared encoder. Phase 2 (G): the encoder is frozen and G learns its features of 40%-noise images.
+// negatives (uniform free states by default; the spec's perturbed particles and detached
+// proposals by option), plus the heading classifier's cross-entropy on the shared encoder.
+// Phase 2 (G): the encoder is frozen and G learns its features of 40%-noise images.
 #include "core/training/lightdark_trainer.h"
 
 #include <chrono>
@@ -40,6 +41,13 @@ absl::Status ValidateOptions(const LightDarkTrainOptions& o) {
   }
   if (o.zp_lr <= 0 || o.g_lr <= 0 || o.threads < 1) {
     return absl::InvalidArgumentError("learning rates and threads must be positive");
+  }
+  for (const auto& [name, share] : {std::pair{"--uniform-negatives", o.uniform_negatives},
+                                    {"--proposal-negatives", o.proposal_negatives},
+                                    {"--wrong-heading", o.wrong_heading}}) {
+    if (!(share >= 0.0 && share <= 1.0)) {
+      return absl::InvalidArgumentError(absl::StrCat(name, " must be in [0, 1], not ", share));
+    }
   }
   return o.arch.Validate();
 }
@@ -118,8 +126,8 @@ StepLosses ZpStep(const LightDarkTrainOptions& o, const models::LightDarkNormali
   const torch::Tensor m_k = m.unsqueeze(1).expand({-1, k, -1});
   const torch::Tensor z_loss =
       -torch::log_sigmoid(n.z->Logit(m, true_s)).mean() -
-      0.5 * (torch::log_sigmoid(-n.z->Logit(m_k, pert_s)).mean() +
-             torch::log_sigmoid(-n.z->Logit(m_k, s_hat.detach())).mean());
+      (1.0 - o.proposal_negatives) * torch::log_sigmoid(-n.z->Logit(m_k, pert_s)).mean() -
+      o.proposal_negatives * torch::log_sigmoid(-n.z->Logit(m_k, s_hat.detach())).mean();
   const torch::Tensor h_loss = torch::nn::functional::cross_entropy(n.z->heading->forward(f), heading);
   n.z_opt.zero_grad();
   (z_loss + h_loss).backward();
@@ -167,7 +175,8 @@ absl::Status WriteLdBundle(const std::string& dir, const LightDarkTrainOptions& 
       {"seed", o.seed}, {"steps", r.steps}, {"zp_steps", o.zp_steps}, {"g_steps", o.g_steps},
       {"batch", o.batch}, {"particles", o.particles}, {"sigma_dark", o.sigma_dark},
       {"sigma_light", o.sigma_light}, {"wrong_heading", o.wrong_heading},
-      {"uniform_negatives", o.uniform_negatives}, {"zp_lr", o.zp_lr},
+      {"uniform_negatives", o.uniform_negatives}, {"proposal_negatives", o.proposal_negatives},
+      {"zp_lr", o.zp_lr},
       {"g_lr", o.g_lr}, {"g_beta", o.g_beta}, {"g_batch", {o.g_states, o.g_obs_per_state}},
       {"pool", o.pool}, {"refresh", o.refresh}, {"noise_curriculum", {0.0, 0.1, 0.2, 0.4}},
       {"threads", o.threads}, {"wall_seconds", r.wall_seconds},

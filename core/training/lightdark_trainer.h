@@ -1,9 +1,10 @@
 // File: lightdark_trainer.h
-// TrainLightDarkModels: offline training of the 3D Light-Dark Z, P (adversarial, spec §4, every
-// perturbed particle paired with its own sample's observation; σ 0.1 in the dark, 0.01 in the light;
-// noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a CVAE over
-// the encoder feature on 40% noise). Deterministic under the seed; writes the bundle, train_log.csv
-// and loadable bundle snapshots (checkpoint/bundle_<step>) into out_dir.
+// TrainLightDarkModels: offline training of the 3D Light-Dark Z, P (spec §4: P trained to fool Z;
+// Z against uniform free states by default, or the spec's negatives — perturbed particles, σ 0.1
+// in the dark and 0.01 in the light, each paired with its own sample's observation, and P's
+// proposals; noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a
+// CVAE over the encoder feature on 40% noise). Deterministic under the seed; writes the bundle,
+// train_log.csv and loadable bundle snapshots (checkpoint/bundle_<step>) into out_dir.
 #pragma once
 
 #include <cstdint>
@@ -23,9 +24,17 @@ struct LightDarkTrainOptions {
   int particles = 16;            // K perturbed particles (and proposals) per pair
   double sigma_dark = 0.1, sigma_light = 0.01;
   double wrong_heading = 0.25;   // share of perturbed particles also given a wrong heading
-  // Share of perturbed particles moved to a uniform free position instead (0 = the spec's
-  // objective exactly): far negatives teach Z global localization, which σ = 0.1 never shows it.
-  double uniform_negatives = 0.0;
+  // Z's negatives. The spec's objective is uniform_negatives = 0, proposal_negatives = 0.5: half
+  // perturbed particles (σ around the truth), half P's detached proposals. Both sit where the
+  // truth is, so Z learns log p(s|o) − log q(s|o) with q peaked at the truth: a flat likelihood.
+  // The default replaces them with states uniform over the free space (the states' marginal), so
+  // that logit Z estimates log p(o|s) − log p(o), the density ratio the filter and the tree use.
+  // Measured in docs/lightdark-learned.md (2000 steps: 100 % / 20.3 steps against 47–94 %).
+  // Share of perturbed particles moved to a uniform free position instead.
+  double uniform_negatives = 1.0;
+  // Weight of the detached proposals P(o) among the negatives; the perturbed or uniform ones get
+  // 1 − this weight. P itself is trained against Z either way.
+  double proposal_negatives = 0.0;
   double zp_lr = 1e-3;
   double g_lr = 1e-3;
   double g_beta = 1.0;

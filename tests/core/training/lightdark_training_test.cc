@@ -111,6 +111,16 @@ TEST(LightDarkTrainingTest, RejectsBadOptions) {
   o = SmallOptions("bad2");
   o.arch.fc[0] = 7;
   EXPECT_EQ(TrainLightDarkModels(o).status().code(), absl::StatusCode::kInvalidArgument);
+  o = SmallOptions("bad3");
+  o.proposal_negatives = 1.5;
+  absl::Status st = TrainLightDarkModels(o).status();
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(st.message().find("--proposal-negatives"), std::string::npos) << st;
+  o = SmallOptions("bad4");
+  o.uniform_negatives = -0.1;
+  st = TrainLightDarkModels(o).status();
+  EXPECT_NE(st.message().find("--uniform-negatives"), std::string::npos) << st;
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "manifest.json"));
 }
 
 }  // namespace
