@@ -24,6 +24,8 @@ constexpr char kUsage[] = R"(usage: vts-train --domain lightdark --out DIR [flag
   --wrong-heading X (0.25)   share of negatives given a wrong heading
   --arch slim|reference   network sizes (slim; reference = the spec's GPU sizes)
   --threads T (1)     --checkpoint-every N (1000)   --quiet
+  --stop-after N      stop (checkpoint + bundle) after global step N; continue with --resume
+  --resume            continue exactly from DIR/checkpoint (same options required; fresh if none)
 )";
 
 int Fail(const std::string& message) {
@@ -54,6 +56,7 @@ int LightDarkTrainMain(int argc, char** argv) {
     if (arg.rfind("--", 0) != 0) return Fail("unexpected argument " + arg);
     arg = arg.substr(2);
     if (arg == "quiet") { o.progress = false; continue; }
+    if (arg == "resume") { o.resume = true; continue; }
     std::string value;
     if (const size_t eq = arg.find('='); eq != std::string::npos) {
       value = arg.substr(eq + 1);
@@ -84,6 +87,7 @@ int LightDarkTrainMain(int argc, char** argv) {
     else if (arg == "refresh") ok = absl::SimpleAtoi(value, &o.refresh);
     else if (arg == "threads") ok = absl::SimpleAtoi(value, &o.threads);
     else if (arg == "checkpoint-every") ok = absl::SimpleAtoi(value, &o.checkpoint_every);
+    else if (arg == "stop-after") ok = absl::SimpleAtoi(value, &o.stop_after);
     else if (arg == "arch") {
       if (value == "reference") o.arch = models::LightDarkArchitecture::Reference();
       else ok = value == "slim";

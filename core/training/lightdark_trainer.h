@@ -4,7 +4,9 @@
 // in the dark and 0.01 in the light, each paired with its own sample's observation, and P's
 // proposals; noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a
 // CVAE over the encoder feature on 40% noise). Deterministic under the seed; writes the bundle,
-// train_log.csv and loadable bundle snapshots (checkpoint/bundle_<step>) into out_dir.
+// train_log.csv, loadable bundle snapshots (checkpoint/bundle_<step>) and a resumable checkpoint
+// (checkpoint/state.json + modules and optimizers) into out_dir. A run stopped and resumed writes
+// the same weights bit for bit as one run straight through.
 #pragma once
 
 #include <cstdint>
@@ -42,9 +44,11 @@ struct LightDarkTrainOptions {
   int g_obs_per_state = 4;
   int pool = 16384;              // pre-rendered clean images
   int refresh = 16;              // pool entries re-rendered per step
-  int checkpoint_every = 1000;   // bundle snapshots (0: only the final bundle)
+  int checkpoint_every = 1000;   // bundle snapshots and resume checkpoints (0: only at the end)
   int log_every = 10;
   int threads = 1;
+  bool resume = false;           // continue from out_dir/checkpoint (fresh start if there is none)
+  int stop_after = 0;            // > 0: stop (checkpoint + bundle) after this global step
   bool progress = true;
   models::LightDarkArchitecture arch;
 };
@@ -57,7 +61,8 @@ struct LightDarkTrainResult {
   double first_p_loss = 0, first_z_loss = 0, first_heading_loss = 0, first_g_loss = 0;
 };
 
-// INVALID_ARGUMENT for bad options, INTERNAL for torch or file errors.
+// INVALID_ARGUMENT for bad options or a checkpoint trained with other options, DATA_LOSS for a
+// corrupt checkpoint, INTERNAL for torch or file errors.
 absl::StatusOr<LightDarkTrainResult> TrainLightDarkModels(const LightDarkTrainOptions& options);
 
 }  // namespace vts::training

@@ -1,13 +1,18 @@
 // File: lightdark_training_test.cc
 // The Light-Dark trainer and nets: the torch modules and the torch-free LightDarkModel compute the
 // same Encode and Density from exported weights; a short training run lowers the heading and G
-// losses and writes a loadable bundle; two runs with one seed write identical weights.
+// losses and writes a loadable bundle; two runs with one seed write identical weights, and so does
+// a run stopped and resumed; resuming with other options is refused.
 #include "core/training/lightdark_trainer.h"
 
 #include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
 #include "core/domain/light_dark.h"
 #include "core/models/bundle.h"
 #include "core/models/model_loader.h"
@@ -29,6 +34,19 @@ LightDarkTrainOptions SmallOptions(const std::string& name) {
   o.checkpoint_every = 0;
   o.progress = false;
   return o;
+}
+
+models::TensorMap Weights(const LightDarkTrainOptions& o) {
+  auto w = models::ReadWeights((fs::path(o.out_dir) / models::kWeightsFile).string());
+  EXPECT_TRUE(w.ok()) << w.status();
+  return w.ok() ? *w : models::TensorMap();
+}
+
+std::vector<std::string> LoggedSteps(const LightDarkTrainOptions& o) {
+  std::ifstream in(fs::path(o.out_dir) / "train_log.csv");
+  std::vector<std::string> steps;
+  for (std::string line; std::getline(in, line);) steps.push_back(line.substr(0, line.find(',')));
+  return steps;
 }
 
 TEST(LightDarkTrainingTest, TorchAndTorchFreeInferenceAgree) {
@@ -102,6 +120,68 @@ TEST(LightDarkTrainingTest, SameSeedSameWeights) {
   }
   ASSERT_EQ(weights[0].size(), weights[1].size());
   for (const auto& [name, t] : weights[0]) EXPECT_EQ(t.data, weights[1].at(name).data) << name;
+}
+
+TEST(LightDarkTrainingTest, StoppedAndResumedRunWritesTheSameWeights) {
+  LightDarkTrainOptions straight = SmallOptions("straight");
+  straight.zp_steps = 12;
+  straight.g_steps = 8;
+  straight.log_every = 5;
+  auto expected = TrainLightDarkModels(straight);
+  ASSERT_TRUE(expected.ok()) << expected.status();
+  const models::TensorMap want = Weights(straight);
+  for (const int stop : {7, 15}) {  // inside the Z/P phase, inside the G phase
+    SCOPED_TRACE(stop);
+    LightDarkTrainOptions o = SmallOptions(absl::StrCat("resumed_", stop));
+    o.zp_steps = 12;
+    o.g_steps = 8;
+    o.log_every = 5;
+    o.checkpoint_every = 4;
+    o.stop_after = stop;
+    auto first = TrainLightDarkModels(o);
+    ASSERT_TRUE(first.ok()) << first.status();
+    EXPECT_EQ(first->steps, stop);
+    o.stop_after = 0;
+    o.resume = true;
+    auto r = TrainLightDarkModels(o);
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->steps, 20);
+    EXPECT_GE(r->wall_seconds, first->wall_seconds);
+    EXPECT_EQ(r->p_loss, expected->p_loss);
+    EXPECT_EQ(r->first_p_loss, expected->first_p_loss);
+    EXPECT_EQ(r->g_loss, expected->g_loss);
+    const models::TensorMap got = Weights(o);
+    ASSERT_EQ(got.size(), want.size());
+    for (const auto& [name, t] : want) EXPECT_EQ(t.data, got.at(name).data) << name;
+    EXPECT_EQ(LoggedSteps(o), LoggedSteps(straight));
+    // The resumed part keeps writing the snapshots.
+    const std::string next = absl::StrCat("bundle_", (stop / 4 + 1) * 4);
+    EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "checkpoint" / next / "manifest.json")) << next;
+  }
+}
+
+TEST(LightDarkTrainingTest, ResumeRefusesOtherOptions) {
+  LightDarkTrainOptions o = SmallOptions("resume_other");
+  o.zp_steps = 12;
+  o.g_steps = 8;
+  o.stop_after = 5;
+  ASSERT_TRUE(TrainLightDarkModels(o).ok());
+  o.stop_after = 0;
+  o.resume = true;
+  LightDarkTrainOptions other_batch = o;
+  other_batch.batch = 16;
+  absl::Status st = TrainLightDarkModels(other_batch).status();
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_NE(st.message().find("batch"), std::string::npos) << st;
+  LightDarkTrainOptions other_seed = o;
+  other_seed.seed = 2;
+  st = TrainLightDarkModels(other_seed).status();
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_NE(st.message().find("seed"), std::string::npos) << st;
+  // The refused attempts leave the checkpoint usable.
+  auto r = TrainLightDarkModels(o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->steps, 20);
 }
 
 TEST(LightDarkTrainingTest, RejectsBadOptions) {
