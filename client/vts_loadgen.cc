@@ -182,12 +182,12 @@ int main(int argc, char** argv) {
 
   const double window_s =
       std::chrono::duration<double>(std::min(finished, stop_at) - measure_from).count();
-  std::map<std::string, std::vector<double>> ok_ms;
+  std::map<std::string, std::vector<double>> ok_ms, error_ms;
   std::map<std::string, std::map<std::string, int64_t>> codes;
   for (const Sample& s : recorder.Take()) {
     if (s.end < measure_from || s.end > stop_at) continue;
     codes[s.rpc][vts::server::StatusCodeName(s.code)]++;
-    if (s.code == grpc::StatusCode::OK) ok_ms[s.rpc].push_back(s.ms);
+    (s.code == grpc::StatusCode::OK ? ok_ms : error_ms)[s.rpc].push_back(s.ms);
   }
   nlohmann::json report = {{"server", absl::GetFlag(FLAGS_server)},
                            {"concurrency", concurrency},
@@ -200,21 +200,27 @@ int main(int argc, char** argv) {
                   ? absl::StrFormat("rate %.1f/s", absl::GetFlag(FLAGS_request_rate)).c_str()
                   : "closed loop",
               window_s);
-  std::printf("%-16s %9s %10s %9s %9s %9s  %s\n", "rpc", "ok", "ok/s", "p50 ms", "p90 ms", "p99 ms",
-              "codes");
+  // Failed calls get their own latency: overload must be refused fast, not queued.
+  std::printf("%-16s %9s %10s %9s %9s %9s %11s %11s  %s\n", "rpc", "ok", "ok/s", "p50 ms",
+              "p90 ms", "p99 ms", "err p50 ms", "err p99 ms", "codes");
   for (const auto& [rpc, by_code] : codes) {
     const std::vector<double>& ms = ok_ms[rpc];
+    const std::vector<double>& errors = error_ms[rpc];
     const double throughput = window_s > 0 ? ms.size() / window_s : 0.0;
     std::string code_text;
     for (const auto& [code, n] : by_code) code_text += absl::StrFormat("%s=%d ", code, n);
-    std::printf("%-16s %9zu %10.1f %9.3f %9.3f %9.3f  %s\n", rpc.c_str(), ms.size(), throughput,
-                vts::client::Percentile(ms, 50), vts::client::Percentile(ms, 90),
-                vts::client::Percentile(ms, 99), code_text.c_str());
+    std::printf("%-16s %9zu %10.1f %9.3f %9.3f %9.3f %11.3f %11.3f  %s\n", rpc.c_str(), ms.size(),
+                throughput, vts::client::Percentile(ms, 50), vts::client::Percentile(ms, 90),
+                vts::client::Percentile(ms, 99), vts::client::Percentile(errors, 50),
+                vts::client::Percentile(errors, 99), code_text.c_str());
     report["rpcs"][rpc] = {{"ok", ms.size()},
                            {"throughput_per_s", throughput},
                            {"p50_ms", vts::client::Percentile(ms, 50)},
                            {"p90_ms", vts::client::Percentile(ms, 90)},
                            {"p99_ms", vts::client::Percentile(ms, 99)},
+                           {"errors", errors.size()},
+                           {"error_p50_ms", vts::client::Percentile(errors, 50)},
+                           {"error_p99_ms", vts::client::Percentile(errors, 99)},
                            {"codes", by_code}};
   }
   if (!absl::GetFlag(FLAGS_json).empty()) {

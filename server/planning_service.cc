@@ -81,6 +81,8 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
     if (found.ok()) existing = *found;
   } else if (st.ok() && draining_) {
     st = absl::UnavailableError("the server is draining and accepts no new sessions");
+  } else if (st.ok()) {
+    st = store_.CheckRoom();
   }
   if (!st.ok()) {
     call->Done(st);

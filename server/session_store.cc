@@ -31,6 +31,19 @@ std::string SessionStore::NewId() {
   return absl::StrFormat("s-%016x-%d", mixed, counter_);
 }
 
+absl::Status SessionStore::CapReached() {
+  if (on_rejected) on_rejected();
+  return absl::ResourceExhaustedError(absl::StrCat(
+      "session cap of ", max_sessions_, " live sessions reached; close a session or retry later"));
+}
+
+absl::Status SessionStore::CheckRoom() {
+  ExpireIdle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (static_cast<int>(sessions_.size()) >= max_sessions_) return CapReached();
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::shared_ptr<Session>> SessionStore::Create(std::string model,
                                                               std::unique_ptr<agent::Agent> agent) {
   ExpireIdle();
@@ -41,12 +54,7 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Create(std::string model,
   int size = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (static_cast<int>(sessions_.size()) >= max_sessions_) {
-      if (on_rejected) on_rejected();
-      return absl::ResourceExhaustedError(
-          absl::StrCat("session cap of ", max_sessions_,
-                       " live sessions reached; close a session or retry later"));
-    }
+    if (static_cast<int>(sessions_.size()) >= max_sessions_) return CapReached();
     session->id = NewId();
     sessions_[session->id] = session;
     size = static_cast<int>(sessions_.size());

@@ -39,6 +39,9 @@ class SessionStore {
   // RESOURCE_EXHAUSTED when the cap is reached (after expiring idle sessions).
   absl::StatusOr<std::shared_ptr<Session>> Create(std::string model,
                                                   std::unique_ptr<agent::Agent> agent);
+  // Create's cap check without creating: lets Reset refuse at once instead of after queueing
+  // behind planning work. Create checks again, as other sessions may be created in between.
+  absl::Status CheckRoom();
   // NOT_FOUND for an unknown, closed or expired id. Touches the session.
   absl::StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
   absl::Status Close(const std::string& id);
@@ -57,6 +60,7 @@ class SessionStore {
 
  private:
   std::string NewId();
+  absl::Status CapReached();  // counts the rejection; call with mutex_ held
 
   const int max_sessions_;
   const std::chrono::milliseconds idle_timeout_;

@@ -35,6 +35,37 @@ TEST(PlanningServiceTest, SessionCapIsResourceExhausted) {
   EXPECT_FALSE(Reset(stub, 4).empty());
 }
 
+TEST(PlanningServiceTest, SessionCapIsCheckedBeforeQueueing) {
+  // A Reset past the cap is refused for the cap, not queued behind planning work: with the only
+  // worker busy and the queue full, it still gets "session cap", not "queue is full".
+  auto options = InProcessServer::DefaultOptions();
+  options.workers = 1;
+  options.queue_capacity = 1;
+  options.max_sessions = 2;
+  InProcessServer server(options);
+  auto& stub = server.stub();
+  v1::PlannerSettings slow;
+  slow.set_queries(100000);
+  slow.set_time_budget_ms(500);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 2; ++i) {
+    ids.push_back(Reset(stub, i));
+    ASSERT_TRUE(Observe(stub, ids.back(), std::nullopt, Vector(kObservation)).ok());
+  }
+  std::vector<std::thread> plans;
+  for (const std::string& id : ids) {
+    plans.emplace_back([&stub, &slow, id] {
+      v1::PlanResponse plan;
+      Plan(stub, id, &plan, slow);
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // one plan running, one queued
+  grpc::Status st;
+  Reset(stub, 3, &st);
+  ExpectCode(st, grpc::StatusCode::RESOURCE_EXHAUSTED, "session cap of 2");
+  for (auto& t : plans) t.join();
+}
+
 TEST(PlanningServiceTest, FullQueueIsResourceExhausted) {
   auto options = InProcessServer::DefaultOptions();
   options.workers = 1;
