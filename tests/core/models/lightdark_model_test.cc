@@ -1,9 +1,10 @@
 // File: lightdark_model_test.cc
 // LightDarkModel (torch-free inference): output shapes of Encode/Density/Propose/Generate on a
 // bundle of random weights, bit-identical save/load round trip, clear errors for damaged bundles,
-// and a small seeded evaluation of the shipped bundle models/lightdark/v1 (filter + PFT-DPW).
+// and a small seeded evaluation of the shipped bundle models/lightdark/v2 (filter + PFT-DPW).
 #include "core/models/lightdark_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -152,14 +153,15 @@ TEST(LightDarkModelTest, SaveLoadRoundTripIsBitIdentical) {
   EXPECT_EQ(da, db);
 }
 
-// The shipped default bundle must localize and reach the goal on a small seeded evaluation.
+// The shipped default bundle must localize and reach the goal on a small seeded evaluation, and
+// do so about as fast as the paper (18 steps; v2 averages 18.2 over 500 episodes, v1 took 35).
 TEST(LightDarkModelTest, ShippedBundleSucceeds) {
-  const std::string dir = std::string(VTS_SOURCE_DIR) + "/models/lightdark/v1";
+  const std::string dir = std::string(VTS_SOURCE_DIR) + "/models/lightdark/v2";
   auto model = LoadObservationModel(dir, "lightdark");
   ASSERT_TRUE(model.ok()) << model.status();
   auto domain = std::make_shared<const domain::LightDark>();
   constexpr int kEpisodes = 8;
-  int successes = 0;
+  int successes = 0, success_steps = 0;
   for (int e = 0; e < kEpisodes; ++e) {
     auto agent = agent::Agent::Create(domain, *model, agent::AgentOptions());
     ASSERT_TRUE(agent.ok()) << agent.status();
@@ -167,8 +169,10 @@ TEST(LightDarkModelTest, ShippedBundleSucceeds) {
     auto r = eval::RunEpisode(*domain, controller, 1, e);
     ASSERT_TRUE(r.ok()) << r.status();
     successes += r->success;
+    if (r->success) success_steps += r->steps;
   }
-  EXPECT_GE(successes, kEpisodes / 2) << successes << "/" << kEpisodes;
+  EXPECT_GE(successes, kEpisodes - 1) << successes << "/" << kEpisodes;
+  EXPECT_LE(success_steps, 25 * std::max(successes, 1)) << success_steps << " steps";
 }
 
 }  // namespace
