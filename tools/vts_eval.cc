@@ -26,6 +26,7 @@ ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
+ABSL_FLAG(int, min_proposals, 0, "filter: particles drawn from P(o) at every resampling, at least");
 ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
 ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
 ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
@@ -60,6 +61,7 @@ absl::Status Run() {
   if (!rule.ok()) return rule.status();
   options.filter.likelihood_rule = options.planner.likelihood_rule = *rule;
   options.planner.max_queries = absl::GetFlag(FLAGS_queries);
+  options.filter.min_proposals = absl::GetFlag(FLAGS_min_proposals);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
 

@@ -23,6 +23,11 @@ absl::Status FilterOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("filter proposal_decay is ", proposal_decay, "; must be in [0, 1]"));
   }
+  if (min_proposals < 0 || min_proposals > num_particles) {
+    return absl::InvalidArgumentError(absl::StrCat("filter min_proposals is ", min_proposals,
+                                                   "; must be in [0, num_particles = ",
+                                                   num_particles, "]"));
+  }
   return absl::OkStatus();
 }
 
@@ -53,7 +58,7 @@ int ParticleFilter::ProposalCount(int step) const {
                        std::pow(options_.proposal_decay, step);
   // The epsilon keeps products that are integers in exact arithmetic (30·0.9 = 27) from rounding
   // down to the integer below.
-  return static_cast<int>(std::floor(exact + 1e-9));
+  return std::max(options_.min_proposals, static_cast<int>(std::floor(exact + 1e-9)));
 }
 
 void ParticleFilter::ResampleIfDue(const Features& features, Rng& rng,

@@ -22,6 +22,10 @@ struct FilterOptions {
   int resample_every = 3;          // resample when step % resample_every == 0
   double proposal_fraction = 0.3;  // share of particles drawn from P at step 0
   double proposal_decay = 0.9;     // per-step decay of that share
+  // Floor on the proposals at every resampling step (the spec's schedule reaches 0 at step 33).
+  // With deterministic dynamics a resampled belief that collapsed onto a wrong state never
+  // recovers; a few fresh particles from P(o) give the next observation something to pick.
+  int min_proposals = 0;
   LikelihoodRule likelihood_rule = LikelihoodRule::kDensityRatio;
 
   absl::Status Validate() const;

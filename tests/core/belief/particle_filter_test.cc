@@ -30,6 +30,20 @@ TEST_F(ParticleFilterTest, ProposalCountsFollowTheDecaySchedule) {
   EXPECT_EQ(filter_.ProposalCount(33), 0);
 }
 
+TEST_F(ParticleFilterTest, MinProposalsIsAFloorUnderTheSchedule) {
+  FilterOptions options;
+  options.min_proposals = 3;
+  ParticleFilter floored(floor_, oracle_, options);
+  EXPECT_EQ(floored.ProposalCount(0), 30);   // the schedule where it is higher
+  EXPECT_EQ(floored.ProposalCount(30), 3);   // ⌊30·0.9^30⌋ = 1
+  EXPECT_EQ(floored.ProposalCount(99), 3);   // 0 without the floor
+  options.min_proposals = 101;
+  EXPECT_THAT(options.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                           ::testing::HasSubstr("min_proposals is 101")));
+  options.min_proposals = -1;
+  EXPECT_THAT(options.Validate(), StatusIs(absl::StatusCode::kInvalidArgument));
+}
+
 TEST_F(ParticleFilterTest, InitializeGivesUniformWeights) {
   Rng rng(1);
   const ParticleBelief b = filter_.Initialize(rng);
