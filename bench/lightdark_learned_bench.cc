@@ -19,7 +19,7 @@ namespace {
 std::shared_ptr<const ObservationModel> Model() {
   static std::shared_ptr<const ObservationModel> model = [] {
     const char* env = std::getenv("VTS_LD_MODEL");
-    const std::string dir = env ? env : std::string(VTS_SOURCE_DIR) + "/models/lightdark/v2";
+    const std::string dir = env ? env : std::string(VTS_SOURCE_DIR) + "/models/lightdark/v3";
     auto m = LoadObservationModel(dir, "lightdark");
     if (!m.ok()) {
       std::fprintf(stderr, "cannot load %s: %s\n", dir.c_str(), m.status().ToString().c_str());

@@ -1,6 +1,7 @@
 # 3D Light-Dark: the domain, its hallway renderer, the top-down picture and the image-folder
 # exporter/loader. Included (optionally) from core/CMakeLists.txt.
 target_sources(vts_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/domain/detour_field.cc
   ${CMAKE_CURRENT_LIST_DIR}/domain/hallway_renderer.cc
   ${CMAKE_CURRENT_LIST_DIR}/domain/image_dataset.cc
   ${CMAKE_CURRENT_LIST_DIR}/domain/light_dark.cc

@@ -7,7 +7,7 @@
 // calibrated G imagines observations that localize about as well as the real ones (the tree's
 // value of information rests on that).
 //
-//   vts-localization --model models/lightdark/v2 [--trials 300] [--seed 3]
+//   vts-localization --model models/lightdark/v3 [--trials 300] [--seed 3]
 #include <cmath>
 #include <cstdio>
 
@@ -19,7 +19,7 @@
 #include "core/domain/light_dark.h"
 #include "core/models/model_loader.h"
 
-ABSL_FLAG(std::string, model, "models/lightdark/v2", "Light-Dark model bundle directory");
+ABSL_FLAG(std::string, model, "models/lightdark/v3", "Light-Dark model bundle directory");
 ABSL_FLAG(int, trials, 300, "true states per region");
 ABSL_FLAG(int, particles, 100, "particles per belief");
 ABSL_FLAG(uint64_t, seed, 3, "random seed");

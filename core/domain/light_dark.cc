@@ -28,6 +28,17 @@ int CompassIndex(int sx, int sy) {
   return 6;  // (0, 0) does not occur; south is the harmless default next to the goal
 }
 
+std::vector<Rect> AllTraps(const LightDarkTask& task) {
+  std::vector<Rect> traps;
+  for (const Hallway::Pocket& p : Hallway::kPockets) {
+    if (p.kind == Hallway::PocketKind::kTrap) {
+      traps.push_back(Rect{p.x0, 0.0f, p.x1 - p.x0, Hallway::kBand});
+    }
+  }
+  traps.insert(traps.end(), task.extra_traps.begin(), task.extra_traps.end());
+  return traps;
+}
+
 }  // namespace
 
 std::vector<Rect> LightDarkTask::SampleSpuriousTraps(Rng& rng) {
@@ -39,13 +50,10 @@ std::vector<Rect> LightDarkTask::SampleSpuriousTraps(Rng& rng) {
   return traps;
 }
 
-LightDark::LightDark(LightDarkTask task) : task_(std::move(task)) {
-  for (const Hallway::Pocket& p : Hallway::kPockets) {
-    if (p.kind == Hallway::PocketKind::kTrap) {
-      traps_.push_back(Rect{p.x0, 0.0f, p.x1 - p.x0, Hallway::kBand});
-    }
-  }
-  traps_.insert(traps_.end(), task_.extra_traps.begin(), task_.extra_traps.end());
+LightDark::LightDark(LightDarkTask task)
+    : task_(std::move(task)),
+      traps_(AllTraps(task_)),
+      detours_(Hallway::kLength, Hallway::kWidth, task_.goal, traps_, &Hallway::IsFree) {
   spec_.name = "lightdark";
   spec_.state_dim = 3;
   spec_.num_actions = 8;
@@ -188,6 +196,23 @@ Observation LightDark::Sense(StateRow state, Rng& rng) const {
   return o;
 }
 
+double LightDark::ClimbTrapCost(float px, float py, int up) const {
+  // The climb is blind (the robot is in the dark), so a particle whose column runs into one of the
+  // task's extra traps pays for every step that ends inside it, discounted as in the tree. Without
+  // this the leaf below a trap promised a free climb while the tree charged every real move north,
+  // and the search preferred waiting in the dark to any move towards the light.
+  double cost = 0.0;
+  for (const Rect& trap : task_.extra_traps) {
+    if (px < trap.x || px > trap.x + trap.width) continue;
+    double discount = 1.0;
+    for (int j = 1; j <= up; ++j, discount *= spec_.discount) {
+      const float y = py + static_cast<float>(j) * kStep;
+      if (y >= trap.y && y <= trap.y + trap.height) cost += 100.0 * discount;
+    }
+  }
+  return cost;
+}
+
 double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
   (void)rng;  // the value is an expectation over every particle, not one draw
   // "Uncertainty collapses now", averaged over the belief: each particle in turn stands for the
@@ -222,7 +247,8 @@ double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
     // Chebyshev distance (not the Euclidean one) over kStep.
     const float gap_x = std::max({g.x - px, 0.0f, px - (g.x + g.width)});
     const float gap_y = std::max({g.y - py, 0.0f, py - (g.y + g.height)});
-    const double steps = std::ceil(std::max(gap_x, gap_y) / kStep - 1e-4);
+    const double steps =
+        std::ceil((std::max(gap_x, gap_y) + detours_.ExtraDistance(px, py)) / kStep - 1e-4);
     // Agreement in x only: an error in y is harmless at the pocket (walking south is blocked by its
     // back wall, or stops short and keeps going), an x error of more than about half the pocket's
     // width makes the same walk miss the pocket.
@@ -235,8 +261,11 @@ double LightDark::RolloutValue(const ParticleSet& belief, Rng& rng) const {
       const double up = std::ceil((kDarkY - py) / kStep + 1e-4);
       const double top = py + up * kStep;
       const double down = std::ceil((top - (g.y + g.height)) / kStep - 1e-4);
-      const double light_steps = std::max(up + down, std::ceil(gap_x / kStep - 1e-4));
-      v = std::max(v, CollapsedRolloutValue(light_steps, spec_.discount, kLightAgreement));
+      const double light_steps =
+          std::max(up + down, std::ceil(gap_x / kStep - 1e-4)) +
+          std::ceil(detours_.ExtraDistance(px, static_cast<float>(top)) / kStep - 1e-4);
+      v = std::max(v, CollapsedRolloutValue(light_steps, spec_.discount, kLightAgreement) -
+                          ClimbTrapCost(px, py, static_cast<int>(up)));
     }
     value += w * v;
   }

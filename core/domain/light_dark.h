@@ -10,20 +10,12 @@
 #include <array>
 #include <vector>
 
+#include "core/domain/detour_field.h"
 #include "core/domain/domain.h"
 #include "core/domain/hallway_renderer.h"
+#include "core/domain/rect.h"
 
 namespace vts::domain {
-
-// An axis-aligned rectangle, lower-left corner (x, y); closed (edges count as inside).
-struct Rect {
-  float x = 0, y = 0, width = 0, height = 0;
-  bool Contains(float px, float py) const {
-    return px >= x && px <= x + width && py >= y && py <= y + height;
-  }
-  float cx() const { return x + 0.5f * width; }
-  float cy() const { return y + 0.5f * height; }
-};
 
 // How the sensor corrupts images taken in the dark region (y <= kDarkY).
 enum class ImageNoise {
@@ -100,12 +92,15 @@ class LightDark final : public Domain {
     bool goal, blocked;
   };
   Move Apply(float x, float y, float theta, int action) const;
+  // Trap reward lost on a straight climb of `up` steps north from (px, py) through the extra traps.
+  double ClimbTrapCost(float px, float py, int up) const;
 
   LightDarkTask task_;
   std::vector<Rect> traps_;  // the two trap pockets followed by task_.extra_traps
   DomainSpec spec_;
   std::array<std::array<float, 2>, 8> actions_;
   HallwayRenderer renderer_;
+  DetourField detours_;  // around traps_, to task_.goal
 };
 
 }  // namespace vts::domain

@@ -227,6 +227,30 @@ TEST(LightDarkTest, RolloutValueRewardsAConcentratedBelief) {
   EXPECT_GT(ld.RolloutValue(north, rng), v);
 }
 
+TEST(LightDarkTest, RolloutValueChargesABlindClimbThroughAnExtraTrap) {
+  // Two far-apart particles in the dark: neither agrees with the other, so each is worth the
+  // detour north. The one at x = 1 climbs 3 steps (y 0.55, 0.75, 0.95) inside the extra trap
+  // x ∈ [0.9, 1.4], y ∈ [0.5, 1]: 100 + 99 + 98.01 = 297.01, more than the detour is worth, so its
+  // value falls from the detour's (15 steps at agreement 0.8: 0.8·100·0.99^15 − (1 − 0.99^15)/0.01
+  // = 54.8105) to walking now with agreement 0 (−13.9942). Mean of two: −34.4024.
+  ParticleSet belief;
+  belief.Resize(2, 3);
+  belief.states.row(0) = Eigen::RowVector3f(1.0f, 0.35f, 0.0f);
+  belief.states.row(1) = Eigen::RowVector3f(3.0f, 0.35f, 0.0f);
+  belief.SetUniformWeights();
+  Rng rng(1);
+  const double free_climb = LightDark().RolloutValue(belief, rng);
+  LightDarkTask task;
+  task.extra_traps.push_back(Rect{0.9f, 0.5f, 0.5f, 0.5f});
+  EXPECT_NEAR(LightDark(task).RolloutValue(belief, rng) - free_climb, -34.4024, 1e-3);
+  // A trap beside the columns, or above the light line the climb stops at, changes nothing.
+  LightDarkTask beside, above;
+  beside.extra_traps.push_back(Rect{1.5f, 0.5f, 0.5f, 0.5f});
+  above.extra_traps.push_back(Rect{0.9f, 1.0f, 0.5f, 0.5f});
+  EXPECT_EQ(LightDark(beside).RolloutValue(belief, rng), free_climb);
+  EXPECT_EQ(LightDark(above).RolloutValue(belief, rng), free_climb);
+}
+
 TEST(LightDarkTest, GreedyActionWalksToThePocket) {
   const LightDark ld;
   ParticleSet b;

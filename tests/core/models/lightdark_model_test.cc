@@ -1,7 +1,7 @@
 // File: lightdark_model_test.cc
 // LightDarkModel (torch-free inference): output shapes of Encode/Density/Propose/Generate on a
 // bundle of random weights, bit-identical save/load round trip, clear errors for damaged bundles,
-// and a small seeded evaluation of the shipped bundle models/lightdark/v2 (filter + PFT-DPW).
+// and a small seeded evaluation of the shipped bundle models/lightdark/v3 (filter + PFT-DPW).
 #include "core/models/lightdark_model.h"
 
 #include <algorithm>
@@ -154,9 +154,9 @@ TEST(LightDarkModelTest, SaveLoadRoundTripIsBitIdentical) {
 }
 
 // The shipped default bundle must localize and reach the goal on a small seeded evaluation, and
-// do so about as fast as the paper (18 steps; v2 averages 18.2 over 500 episodes, v1 took 35).
+// do so about as fast as the paper (18 steps; v3 averages 16.3 over 500 episodes, v1 took 35).
 TEST(LightDarkModelTest, ShippedBundleSucceeds) {
-  const std::string dir = std::string(VTS_SOURCE_DIR) + "/models/lightdark/v2";
+  const std::string dir = std::string(VTS_SOURCE_DIR) + "/models/lightdark/v3";
   auto model = LoadObservationModel(dir, "lightdark");
   ASSERT_TRUE(model.ok()) << model.status();
   auto domain = std::make_shared<const domain::LightDark>();
