@@ -16,6 +16,24 @@ namespace {
 
 using namespace testing;  // NOLINT: the test helpers
 
+// Settings for a plan that runs until its time budget.
+v1::PlannerSettings SlowPlan(int budget_ms) {
+  v1::PlannerSettings slow;
+  slow.set_queries(100000);
+  slow.set_time_budget_ms(budget_ms);
+  return slow;
+}
+
+// `n` new sessions, each with one observation, ready to plan.
+std::vector<std::string> ObservedSessions(v1::PlannerService::Stub& stub, int n) {
+  std::vector<std::string> ids;
+  for (int i = 0; i < n; ++i) {
+    ids.push_back(Reset(stub, i));
+    EXPECT_TRUE(Observe(stub, ids.back(), std::nullopt, Vector(kObservation)).ok());
+  }
+  return ids;
+}
+
 TEST(PlanningServiceTest, SessionCapIsResourceExhausted) {
   auto options = InProcessServer::DefaultOptions();
   options.max_sessions = 2;
@@ -44,14 +62,8 @@ TEST(PlanningServiceTest, SessionCapIsCheckedBeforeQueueing) {
   options.max_sessions = 2;
   InProcessServer server(options);
   auto& stub = server.stub();
-  v1::PlannerSettings slow;
-  slow.set_queries(100000);
-  slow.set_time_budget_ms(500);
-  std::vector<std::string> ids;
-  for (int i = 0; i < 2; ++i) {
-    ids.push_back(Reset(stub, i));
-    ASSERT_TRUE(Observe(stub, ids.back(), std::nullopt, Vector(kObservation)).ok());
-  }
+  const v1::PlannerSettings slow = SlowPlan(500);
+  const std::vector<std::string> ids = ObservedSessions(stub, 2);
   std::vector<std::thread> plans;
   for (const std::string& id : ids) {
     plans.emplace_back([&stub, &slow, id] {
@@ -72,14 +84,8 @@ TEST(PlanningServiceTest, FullQueueIsResourceExhausted) {
   options.queue_capacity = 1;
   InProcessServer server(options);
   auto& stub = server.stub();
-  v1::PlannerSettings slow;
-  slow.set_queries(100000);
-  slow.set_time_budget_ms(400);
-  std::vector<std::string> ids;
-  for (int i = 0; i < 4; ++i) {
-    ids.push_back(Reset(stub, i));
-    ASSERT_TRUE(Observe(stub, ids.back(), std::nullopt, Vector(kObservation)).ok());
-  }
+  const v1::PlannerSettings slow = SlowPlan(400);
+  const std::vector<std::string> ids = ObservedSessions(stub, 4);
   // One running + one queued at most: of four concurrent 400 ms plans at least two are refused.
   std::vector<grpc::Status> results(4);
   std::vector<std::thread> threads;
