@@ -53,7 +53,8 @@ class SessionStore {
 
   int size() const;
   int max_sessions() const { return max_sessions_; }
-  // Observers for metrics (called outside the store lock).
+  // Observers for metrics: on_size_changed and on_expired are called outside the store lock,
+  // on_rejected under it (keep it a counter).
   std::function<void(int)> on_size_changed;
   std::function<void(int)> on_expired;
   std::function<void()> on_rejected;

@@ -40,7 +40,7 @@ void DetourField::Solve(const Rect& goal, const std::vector<Rect>& traps) {
         const int ni = i + di, nj = j + dj;
         if ((di == 0 && dj == 0) || ni < 0 || nj < 0 || ni >= columns_ || nj >= rows_) continue;
         const int m = Index(ni, nj);
-        // Walking from m to k costs what standing in m costs (the trap charge falls on s').
+        // The walk m → k pays for k, where it ends (the trap charge falls on s').
         if (!free_[m] || d + cost[k] >= distance[m]) continue;
         distance[m] = d + cost[k];
         frontier.push({distance[m], m});

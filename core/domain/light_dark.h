@@ -46,7 +46,7 @@ class LightDark final : public Domain {
   static constexpr float kAgreementRadius = 0.25f;
   // Rollout: the agreement trusted after a detour north into the light (a dark particle's leaf value
   // is the better of walking now and localizing first; 0.8, 0.9 and 1.0 gave 100, 99 and 99 % on
-  // the seeded 100-episode evaluation of the first bundle, lightdark/v1, since replaced by v2).
+  // the seeded 100-episode evaluation of the first bundle, lightdark/v1, since replaced).
   static constexpr double kLightAgreement = 0.8;
 
   explicit LightDark(LightDarkTask task = {});
