@@ -18,6 +18,7 @@
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 #include "core/models/model_loader.h"
+#include "core/planner/planner_options.h"
 #include "core/util/progress_bar.h"
 #include "core/util/status_macros.h"
 
@@ -27,6 +28,10 @@ ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equiv
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
 ABSL_FLAG(int, min_proposals, 0, "filter: particles drawn from P(o) at every resampling, at least");
+ABSL_FLAG(double, max_backup, vts::planner::PlannerOptions{}.max_backup,
+          "planner: weight of the best action value in backups (0: the Monte Carlo mean)");
+ABSL_FLAG(double, exploration, vts::planner::PlannerOptions{}.exploration,
+          "planner: UCB exploration constant c");
 ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
 ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
 ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
@@ -62,6 +67,8 @@ absl::Status Run() {
   options.filter.likelihood_rule = options.planner.likelihood_rule = *rule;
   options.planner.max_queries = absl::GetFlag(FLAGS_queries);
   options.filter.min_proposals = absl::GetFlag(FLAGS_min_proposals);
+  options.planner.max_backup = absl::GetFlag(FLAGS_max_backup);
+  options.planner.exploration = absl::GetFlag(FLAGS_exploration);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
 

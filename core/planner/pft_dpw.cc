@@ -134,7 +134,13 @@ double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace&
   ++tree.belief_visits[b];
   ++tree.action_visits[a];
   tree.action_q[a] += (total - tree.action_q[a]) / tree.action_visits[a];
-  return total;
+  if (options_.max_backup == 0.0) return total;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int32_t c = tree.belief_first_action[b]; c != SearchTree::kNone;
+       c = tree.action_next_sibling[c]) {
+    if (tree.action_visits[c] > 0) best = std::max(best, tree.action_q[c]);
+  }
+  return (1.0 - options_.max_backup) * total + options_.max_backup * best;
 }
 
 int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rng,

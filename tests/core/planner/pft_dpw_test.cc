@@ -157,6 +157,77 @@ TEST(PftDpwTest, RejectsARootOfTheWrongShape) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no particles")));
 }
 
+// x = 0 at the start. Action 1 ends the episode at once with +10. Action 0 moves to x = 1 (no
+// reward), from where action 0 ends with +50 and action 1 with −50. The best plan is 0 then 0
+// (0.99·50 = 49.5); a Monte Carlo mean that explores both moves at x = 1 equally values the first
+// move 0 at about 0, below the sure +10.
+class Fork final : public domain::Domain {
+ public:
+  Fork() {
+    spec_.name = "fork";
+    spec_.state_dim = 1;
+    spec_.num_actions = 2;
+    spec_.action_dim = 1;
+    spec_.observation_dim = 1;
+    spec_.state_lower = Eigen::VectorXf::Constant(1, -10);
+    spec_.state_upper = Eigen::VectorXf::Constant(1, 10);
+  }
+  const domain::DomainSpec& spec() const override { return spec_; }
+  void SampleInitialStates(Rng&, int n, StateMatrix& out) const override { out.setZero(n, 1); }
+  Eigen::VectorXf ActionVector(int a) const override { return Eigen::VectorXf::Constant(1, a); }
+  void Transition(const StateMatrix& in, int a, StateMatrix& out,
+                  domain::TransitionOutcome& outcome) const override {
+    out = in;
+    outcome.Resize(static_cast<int>(in.rows()));
+    for (int i = 0; i < in.rows(); ++i) {
+      const bool start = in(i, 0) == 0.0f;
+      out(i, 0) = start && a == 0 ? 1.0f : 2.0f;  // 2: ended
+      outcome.terminal[i] = out(i, 0) == 2.0f;
+      outcome.rewards[i] = start ? (a == 0 ? 0.0f : 10.0f) : (a == 0 ? 50.0f : -50.0f);
+    }
+  }
+  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf>, int) const override { return {}; }
+  Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
+  double RolloutValue(const ParticleSet&, Rng&) const override { return 0.0; }
+  bool IsTerminal(StateRow s) const override { return s[0] == 2.0f; }
+  absl::Status ValidateObservation(const Observation&) const override { return absl::OkStatus(); }
+  int GreedyAction(const ParticleSet&) const override { return 1; }
+
+ private:
+  domain::DomainSpec spec_;
+};
+
+TEST(PftDpwTest, MaxBackupValuesAMoveByItsBestContinuation) {
+  Fork fork;
+  CorridorModel model;  // perfect sensing of x
+  ParticleSet root;
+  root.states.setZero(100, 1);
+  root.weights.setConstant(100, 0.01f);
+  PlannerOptions options;
+  options.exploration = 1000.0;  // explore both moves everywhere about equally
+  const auto plan = [&](double max_backup) {
+    options.max_backup = max_backup;
+    PftDpwPlanner planner(fork, model, options);
+    PlannerWorkspace ws;
+    Rng rng(3);
+    auto result = planner.Plan(root, rng, StopCondition(), ws);
+    EXPECT_THAT(result, IsOk());
+    return *result;
+  };
+  const PlanResult mean = plan(0.0);
+  const PlanResult best = plan(1.0);
+  // Action 1 is worth exactly 10 either way (every visit ends at once with +10).
+  EXPECT_DOUBLE_EQ(mean.root_actions[1].q, 10.0);
+  EXPECT_DOUBLE_EQ(best.root_actions[1].q, 10.0);
+  EXPECT_EQ(mean.action, 1);
+  EXPECT_LT(mean.root_actions[0].q, 10.0);
+  // With the best continuation backed up, move 0 approaches 49.5 (visits that ended in a fresh
+  // leaf, valued 0, or reached an x = 1 node that had only tried −50, pull it below).
+  EXPECT_EQ(best.action, 0);
+  EXPECT_GT(best.root_actions[0].q, 25.0);
+  EXPECT_LE(best.root_actions[0].q, 49.5 + 1e-9);
+}
+
 TEST(PlannerOptionsTest, ValidateNamesTheField) {
   PlannerOptions o;
   EXPECT_THAT(o.Validate(), IsOk());
@@ -168,6 +239,9 @@ TEST(PlannerOptionsTest, ValidateNamesTheField) {
   o = PlannerOptions{};
   o.time_budget = std::chrono::seconds(3600);
   EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("time_budget")));
+  o = PlannerOptions{};
+  o.max_backup = 1.5;
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_backup")));
 }
 
 }  // namespace
