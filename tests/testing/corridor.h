@@ -9,17 +9,22 @@
 
 namespace vts::testing {
 
+// The spec of a test domain on a line: x ∈ [−10, 10], two actions, x observed.
+inline domain::DomainSpec LineSpec(const char* name) {
+  domain::DomainSpec spec;
+  spec.name = name;
+  spec.state_dim = 1;
+  spec.num_actions = 2;
+  spec.action_dim = 1;
+  spec.observation_dim = 1;
+  spec.state_lower = Eigen::VectorXf::Constant(1, -10);
+  spec.state_upper = Eigen::VectorXf::Constant(1, 10);
+  return spec;
+}
+
 class Corridor final : public domain::Domain {
  public:
-  Corridor() {
-    spec_.name = "corridor";
-    spec_.state_dim = 1;
-    spec_.num_actions = 2;
-    spec_.action_dim = 1;
-    spec_.observation_dim = 1;
-    spec_.state_lower = Eigen::VectorXf::Constant(1, -10);
-    spec_.state_upper = Eigen::VectorXf::Constant(1, 10);
-  }
+  Corridor() : spec_(LineSpec("corridor")) {}
   const domain::DomainSpec& spec() const override { return spec_; }
   void SampleInitialStates(Rng&, int n, StateMatrix& out) const override {
     out.setConstant(n, 1, 2.0f);

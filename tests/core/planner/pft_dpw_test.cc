@@ -163,15 +163,7 @@ TEST(PftDpwTest, RejectsARootOfTheWrongShape) {
 // move 0 at about 0, below the sure +10.
 class Fork final : public domain::Domain {
  public:
-  Fork() {
-    spec_.name = "fork";
-    spec_.state_dim = 1;
-    spec_.num_actions = 2;
-    spec_.action_dim = 1;
-    spec_.observation_dim = 1;
-    spec_.state_lower = Eigen::VectorXf::Constant(1, -10);
-    spec_.state_upper = Eigen::VectorXf::Constant(1, 10);
-  }
+  Fork() : spec_(vts::testing::LineSpec("fork")) {}
   const domain::DomainSpec& spec() const override { return spec_; }
   void SampleInitialStates(Rng&, int n, StateMatrix& out) const override { out.setZero(n, 1); }
   Eigen::VectorXf ActionVector(int a) const override { return Eigen::VectorXf::Constant(1, a); }
