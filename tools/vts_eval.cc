@@ -12,6 +12,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "core/belief/particle_filter.h"
 #include "core/domain/domain_factory.h"
 #include "core/domain/light_dark.h"
 #include "core/eval/local_controller.h"
@@ -27,7 +28,8 @@ ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
-ABSL_FLAG(int, min_proposals, 0, "filter: particles drawn from P(o) at every resampling, at least");
+ABSL_FLAG(int, min_proposals, vts::belief::FilterOptions{}.min_proposals,
+          "filter: particles drawn from P(o) at every resampling, at least");
 ABSL_FLAG(double, max_backup, vts::planner::PlannerOptions{}.max_backup,
           "planner: weight of the best action value in backups (0: the Monte Carlo mean)");
 ABSL_FLAG(double, exploration, vts::planner::PlannerOptions{}.exploration,

@@ -34,6 +34,22 @@ std::vector<std::string> ObservedSessions(v1::PlannerService::Stub& stub, int n)
   return ids;
 }
 
+// One thread per session, each making one `settings` plan into `results` (sized here); join them.
+std::vector<std::thread> StartPlans(v1::PlannerService::Stub& stub,
+                                    const std::vector<std::string>& ids,
+                                    const v1::PlannerSettings& settings,
+                                    std::vector<grpc::Status>& results) {
+  results.resize(ids.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    threads.emplace_back([&stub, &settings, &results, id = ids[i], i] {
+      v1::PlanResponse plan;
+      results[i] = Plan(stub, id, &plan, settings);
+    });
+  }
+  return threads;
+}
+
 TEST(PlanningServiceTest, SessionCapIsResourceExhausted) {
   auto options = InProcessServer::DefaultOptions();
   options.max_sessions = 2;
@@ -64,13 +80,8 @@ TEST(PlanningServiceTest, SessionCapIsCheckedBeforeQueueing) {
   auto& stub = server.stub();
   const v1::PlannerSettings slow = SlowPlan(500);
   const std::vector<std::string> ids = ObservedSessions(stub, 2);
-  std::vector<std::thread> plans;
-  for (const std::string& id : ids) {
-    plans.emplace_back([&stub, &slow, id] {
-      v1::PlanResponse plan;
-      Plan(stub, id, &plan, slow);
-    });
-  }
+  std::vector<grpc::Status> results;
+  std::vector<std::thread> plans = StartPlans(stub, ids, slow, results);
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // one plan running, one queued
   grpc::Status st;
   Reset(stub, 3, &st);
@@ -87,14 +98,8 @@ TEST(PlanningServiceTest, FullQueueIsResourceExhausted) {
   const v1::PlannerSettings slow = SlowPlan(400);
   const std::vector<std::string> ids = ObservedSessions(stub, 4);
   // One running + one queued at most: of four concurrent 400 ms plans at least two are refused.
-  std::vector<grpc::Status> results(4);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 4; ++i) {
-    threads.emplace_back([&, i] {
-      v1::PlanResponse plan;
-      results[i] = Plan(stub, ids[i], &plan, slow);
-    });
-  }
+  std::vector<grpc::Status> results;
+  std::vector<std::thread> threads = StartPlans(stub, ids, slow, results);
   for (auto& t : threads) t.join();
   int ok = 0, exhausted = 0;
   for (const grpc::Status& st : results) {
