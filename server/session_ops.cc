@@ -54,6 +54,16 @@ absl::Status CheckStillWanted(std::chrono::system_clock::time_point deadline,
   return absl::OkStatus();
 }
 
+absl::StatusOr<microseconds> UsablePlanTime(microseconds remaining) {
+  const microseconds usable = remaining - std::min(remaining / 5, kMaxReserve);
+  if (usable < kMinPlanTime) {
+    return absl::DeadlineExceededError(absl::StrCat("the client deadline leaves ",
+                                                    remaining.count(), " us; planning needs at least ",
+                                                    kMinPlanTime.count(), " us"));
+  }
+  return usable;
+}
+
 absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerSettings& settings,
                                       std::chrono::system_clock::time_point deadline,
                                       const std::atomic<bool>* cancelled) {
@@ -65,14 +75,9 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
   }
   setup.stop.WithCancelFlag(cancelled);
   if (deadline != std::chrono::system_clock::time_point::max()) {
-    const auto remaining =
-        std::chrono::duration_cast<microseconds>(deadline - std::chrono::system_clock::now());
-    const microseconds usable = remaining - std::min(remaining / 5, kMaxReserve);
-    if (usable < kMinPlanTime) {
-      return absl::DeadlineExceededError(
-          absl::StrCat("the client deadline leaves ", remaining.count(),
-                       " us; planning needs at least ", kMinPlanTime.count(), " us"));
-    }
+    VTS_ASSIGN_OR_RETURN(const microseconds usable,
+                         UsablePlanTime(std::chrono::duration_cast<microseconds>(
+                             deadline - std::chrono::system_clock::now())));
     setup.stop.WithDeadline(std::chrono::steady_clock::now() + usable);
   }
   return setup;

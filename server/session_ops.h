@@ -35,6 +35,10 @@ struct PlanSetup {
 absl::Status CheckStillWanted(std::chrono::system_clock::time_point deadline,
                               const std::atomic<bool>* cancelled);
 
+// The search time a client deadline `remaining` away allows: all but a reserve for the reply (a
+// fifth, at most 5 ms); DEADLINE_EXCEEDED when under 1 ms would be left.
+absl::StatusOr<std::chrono::microseconds> UsablePlanTime(std::chrono::microseconds remaining);
+
 // Merges the override, and turns the client deadline into a stop time with a small reserve for the
 // reply. DEADLINE_EXCEEDED when the deadline leaves no time to plan; INVALID_ARGUMENT for settings.
 absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerSettings& settings,

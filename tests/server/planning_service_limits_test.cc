@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <thread>
 
 #include "tests/server/rpc_helpers.h"
@@ -130,14 +131,22 @@ TEST(PlanningServiceTest, TimeBudgetTruncatesAndReportsIt) {
 }
 
 TEST(PlanningServiceTest, ClientDeadlineIsHonoured) {
-  InProcessServer server;
+  auto options = InProcessServer::DefaultOptions();
+  options.workers = 1;  // one FIFO worker: the belief read below runs after the refused call
+  InProcessServer server(options);
   auto& stub = server.stub();
   const std::string id = Reset(stub, 5);
   ASSERT_TRUE(Observe(stub, id, std::nullopt, Vector(kObservation)).ok());
   const v1::GetBeliefResponse before = Belief(stub, id);
-  {  // No time left to plan: DEADLINE_EXCEEDED (from the server or the client), nothing changes.
+  {  // The deadline passes while the call waits for its session (held here, as a long call in
+     // flight would hold it): the server refuses it when it gets the session, nothing changes.
+     // (A deadline too short to reach the server cannot show this: the client gives up on its
+     // own clock while the server, which sees the deadline rounded up, may still serve the call.)
+    absl::StatusOr<std::shared_ptr<Session>> session = server.service().sessions().Get(id);
+    ASSERT_TRUE(session.ok()) << session.status();
+    std::lock_guard<std::mutex> busy((*session)->mutex);
     grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::microseconds(300));
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(50));
     v1::ObserveAndPlanRequest req;
     req.set_session_id(id);
     req.set_executed_action(0);
@@ -145,8 +154,8 @@ TEST(PlanningServiceTest, ClientDeadlineIsHonoured) {
     v1::ObserveAndPlanResponse resp;
     EXPECT_EQ(stub.ObserveAndPlan(&ctx, req, &resp).error_code(),
               grpc::StatusCode::DEADLINE_EXCEEDED);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past the server's view too
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a late worker would be done
   ExpectSameBelief(before, Belief(stub, id));
   {  // A search far longer than the deadline is cut short and still answers in time.
     grpc::ClientContext ctx;
