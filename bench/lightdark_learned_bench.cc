@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/light_dark.h"
 #include "core/models/model_loader.h"
 
@@ -80,7 +81,7 @@ BENCHMARK(BM_Propose30)->Unit(benchmark::kMicrosecond);
 
 void BM_PlanningDecision(benchmark::State& state) {
   auto domain = std::make_shared<const domain::LightDark>();
-  auto agent = agent::Agent::Create(domain, Model(), agent::AgentOptions());
+  auto agent = agent::Agent::Create(domain, Model(), agent::TunedAgentOptions("lightdark"));
   if (!agent.ok()) std::abort();
   Rng rng(1);
   (*agent)->Reset(1);

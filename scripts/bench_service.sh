@@ -2,7 +2,7 @@
 # The service measurements of docs/service.md: remote-vs-local equality and service overhead on the
 # shipped Floor Positioning bundle, then vts-loadgen at concurrency 1, 4, 16, 64 and against a small
 # session cap. Needs a build (scripts/build.sh); run it on an otherwise quiet machine.
-#   scripts/bench_service.sh [OUT_DIR]     (default out/bench_service; ~3 min)
+#   scripts/bench_service.sh [OUT_DIR]     (default out/bench_service; about a minute)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/bench_service}

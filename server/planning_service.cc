@@ -6,6 +6,7 @@
 #include "server/planning_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/agent/tuned_options.h"
 #include "server/call.h"
 #include "server/proto_convert.h"
 #include "server/session_ops.h"
@@ -72,7 +73,11 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   absl::StatusOr<agent::AgentOptions> options = absl::UnknownError("");
   absl::StatusOr<domain::TaskOverrides> task = absl::UnknownError("");
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
-  if (st.ok()) st = (options = ApplySettings(req->settings(), {}, true, "settings")).status();
+  if (st.ok()) {
+    options = ApplySettings(req->settings(), agent::TunedAgentOptions((*entry)->domain_name),
+                            /*allow_filter=*/true, "settings");
+    st = options.status();
+  }
   if (st.ok()) st = (task = TaskFromProto(req->task(), "task")).status();
   std::shared_ptr<Session> existing;
   if (st.ok() && !req->session_id().empty()) {

@@ -126,11 +126,12 @@ bool HasSettings(const v1::PlannerSettings& s) {
   return s.has_queries() || s.has_time_budget_ms() || s.has_exploration() ||
          s.has_action_widening_k() || s.has_action_widening_alpha() ||
          s.has_observation_widening_k() || s.has_observation_widening_alpha() ||
-         s.has_particles_per_node() || s.has_max_depth() || s.has_num_particles();
+         s.has_particles_per_node() || s.has_max_depth() || s.has_max_backup() ||
+         s.has_num_particles() || s.has_min_proposals();
 }
 
 absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
-                                                  agent::AgentOptions base, bool allow_particles,
+                                                  agent::AgentOptions base, bool allow_filter,
                                                   const std::string& field) {
   planner::PlannerOptions& p = base.planner;
   if (s.has_queries()) p.max_queries = s.queries();
@@ -152,8 +153,13 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
   }
   if (s.has_particles_per_node()) p.particles_per_node = s.particles_per_node();
   if (s.has_max_depth()) p.max_depth = s.max_depth();
+  if (s.has_max_backup()) p.max_backup = s.max_backup();
+  if (s.has_min_proposals()) {
+    if (!allow_filter) return Invalid(field + ".min_proposals", "can only be set at Reset");
+    base.filter.min_proposals = s.min_proposals();
+  }
   if (s.has_num_particles()) {
-    if (!allow_particles) {
+    if (!allow_filter) {
       return Invalid(field + ".num_particles", "can only be set at Reset");
     }
     if (s.num_particles() < 1 || s.num_particles() > planner::PlannerOptions::kMaxParticles) {
@@ -165,20 +171,6 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
   }
   if (absl::Status st = base.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
   return base;
-}
-
-void SettingsToProto(const planner::PlannerOptions& o, int num_particles,
-                     v1::PlannerSettings* proto) {
-  proto->set_queries(o.max_queries);
-  proto->set_time_budget_ms(o.time_budget.count() / 1000.0);
-  proto->set_exploration(o.exploration);
-  proto->set_action_widening_k(o.action_widening_k);
-  proto->set_action_widening_alpha(o.action_widening_alpha);
-  proto->set_observation_widening_k(o.observation_widening_k);
-  proto->set_observation_widening_alpha(o.observation_widening_alpha);
-  proto->set_particles_per_node(o.particles_per_node);
-  proto->set_max_depth(o.max_depth);
-  if (num_particles > 0) proto->set_num_particles(num_particles);
 }
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,

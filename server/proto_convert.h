@@ -21,13 +21,12 @@ absl::StatusOr<Observation> ObservationFromProto(const v1::Observation& proto,
 void ObservationToProto(const Observation& observation, v1::Observation* proto);
 
 // Overlays the set fields of `settings` on `base` and validates the result (PlannerOptions
-// limits). `allow_particles` is false for a per-decision override (num_particles is Reset only).
+// limits). `allow_filter` is false for a per-decision override (the filter's num_particles and
+// min_proposals are Reset only).
 absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& settings,
-                                                  agent::AgentOptions base, bool allow_particles,
+                                                  agent::AgentOptions base, bool allow_filter,
                                                   const std::string& field = "settings");
 bool HasSettings(const v1::PlannerSettings& settings);
-void SettingsToProto(const planner::PlannerOptions& options, int num_particles,
-                     v1::PlannerSettings* proto);
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
                                                     const std::string& field = "task");

@@ -71,7 +71,7 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
   if (HasSettings(settings)) {
     VTS_ASSIGN_OR_RETURN(setup.override_options,
                          ApplySettings(settings, session.agent->options(),
-                                       /*allow_particles=*/false, "settings"));
+                                       /*allow_filter=*/false, "settings"));
   }
   setup.stop.WithCancelFlag(cancelled);
   if (deadline != std::chrono::system_clock::time_point::max()) {

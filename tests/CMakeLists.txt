@@ -19,6 +19,7 @@ vts_add_test(core/planner/pft_dpw_test)
 vts_add_test(core/models/floor_oracle_model_test)
 vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
+vts_add_test(core/agent/tuned_options_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)

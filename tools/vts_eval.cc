@@ -6,20 +6,20 @@
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
-#include "core/belief/particle_filter.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/domain_factory.h"
 #include "core/domain/light_dark.h"
 #include "core/eval/local_controller.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 #include "core/models/model_loader.h"
-#include "core/planner/planner_options.h"
 #include "core/util/progress_bar.h"
 #include "core/util/status_macros.h"
 
@@ -28,12 +28,14 @@ ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
-ABSL_FLAG(int, min_proposals, vts::belief::FilterOptions{}.min_proposals,
-          "filter: particles drawn from P(o) at every resampling, at least");
-ABSL_FLAG(double, max_backup, vts::planner::PlannerOptions{}.max_backup,
-          "planner: weight of the best action value in backups (0: the Monte Carlo mean)");
-ABSL_FLAG(double, exploration, vts::planner::PlannerOptions{}.exploration,
-          "planner: UCB exploration constant c");
+// Unset, these three take the domain's tuned values (core/agent/tuned_options.h).
+ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
+          "filter: particles drawn from P(o) at every resampling, at least (default: tuned)");
+ABSL_FLAG(std::optional<double>, max_backup, std::nullopt,
+          "planner: weight of the best action value in backups, 0 = the Monte Carlo mean "
+          "(default: tuned, 0.75 for lightdark, 0 otherwise)");
+ABSL_FLAG(std::optional<double>, exploration, std::nullopt,
+          "planner: UCB exploration constant c (default: tuned)");
 ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
 ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
 ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
@@ -56,7 +58,7 @@ absl::Status Run() {
   if (!model_or.ok()) return model_or.status();
   std::shared_ptr<const models::ObservationModel> model = *model_or;
 
-  agent::AgentOptions options;
+  agent::AgentOptions options = agent::TunedAgentOptions(domain->spec().name);
   const std::string planner_name = absl::GetFlag(FLAGS_planner);
   if (planner_name == "greedy") {
     options.planner_kind = agent::PlannerKind::kGreedy;
@@ -68,9 +70,11 @@ absl::Status Run() {
   if (!rule.ok()) return rule.status();
   options.filter.likelihood_rule = options.planner.likelihood_rule = *rule;
   options.planner.max_queries = absl::GetFlag(FLAGS_queries);
-  options.filter.min_proposals = absl::GetFlag(FLAGS_min_proposals);
-  options.planner.max_backup = absl::GetFlag(FLAGS_max_backup);
-  options.planner.exploration = absl::GetFlag(FLAGS_exploration);
+  options.filter.min_proposals =
+      absl::GetFlag(FLAGS_min_proposals).value_or(options.filter.min_proposals);
+  options.planner.max_backup = absl::GetFlag(FLAGS_max_backup).value_or(options.planner.max_backup);
+  options.planner.exploration =
+      absl::GetFlag(FLAGS_exploration).value_or(options.planner.exploration);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
 
@@ -139,6 +143,9 @@ absl::Status Run() {
                              {"queries", options.planner.max_queries},
                              {"time_budget_ms", absl::GetFlag(FLAGS_time_budget_ms)},
                              {"likelihood", absl::GetFlag(FLAGS_likelihood)},
+                             {"max_backup", options.planner.max_backup},
+                             {"exploration", options.planner.exploration},
+                             {"min_proposals", options.filter.min_proposals},
                              {"jobs", jobs},
                              {"runner", "vts-eval"}};
     return eval::WriteJson(json_path, eval::ToJson(summary, results, config));

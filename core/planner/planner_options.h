@@ -23,10 +23,9 @@ struct PlannerOptions {
   int max_depth = 10;
   double discount = 0.99;
   // What a belief node passes up to its parent's Q: (1 − w)·the sampled return + w·its best
-  // action value. 0 is the spec's Monte Carlo mean, which lets random widening next to a trap drag
-  // the value of approaching it below waiting (Light-Dark with spurious traps timed out); 0.75 was
-  // chosen by the 500-episode evaluations in docs/lightdark-learned.md.
-  double max_backup = 0.75;
+  // action value. 0 is the spec's Monte Carlo mean; next to a trap it lets random widening drag
+  // the value of approaching below waiting, so Light-Dark is tuned to 0.75 (TunedAgentOptions).
+  double max_backup = 0.0;
   belief::LikelihoodRule likelihood_rule = belief::LikelihoodRule::kDensityRatio;
 
   // Upper limits accepted from untrusted callers.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/floor_positioning.h"
 
 namespace vts::training {
@@ -27,7 +28,7 @@ Episode RunEpisode(const std::shared_ptr<const domain::Domain>& domain,
                    const std::shared_ptr<const models::ObservationModel>& model,
                    const QuickEvalOptions& o, int index) {
   Episode ep;
-  agent::AgentOptions options;
+  agent::AgentOptions options = agent::TunedAgentOptions(domain->spec().name);
   options.filter.likelihood_rule = o.rule;
   options.planner.likelihood_rule = o.rule;
   options.planner.max_queries = o.max_queries;

@@ -57,14 +57,37 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   s.set_queries(250);
   s.set_time_budget_ms(20);
   s.set_num_particles(300);
-  auto options = ApplySettings(s, {}, /*allow_particles=*/true);
+  s.set_max_backup(0.5);
+  s.set_min_proposals(7);
+  auto options = ApplySettings(s, {}, /*allow_filter=*/true);
   ASSERT_TRUE(options.ok()) << options.status();
   EXPECT_EQ(options->planner.max_queries, 250);
   EXPECT_EQ(options->planner.time_budget, std::chrono::milliseconds(20));
   EXPECT_EQ(options->filter.num_particles, 300);
+  EXPECT_EQ(options->filter.min_proposals, 7);
+  EXPECT_EQ(options->planner.max_backup, 0.5);
   EXPECT_EQ(options->planner.exploration, planner::PlannerOptions().exploration);
-  EXPECT_THAT(ApplySettings(s, {}, /*allow_particles=*/false),
+  s.clear_min_proposals();
+  EXPECT_THAT(ApplySettings(s, {}, /*allow_filter=*/false),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.num_particles")));
+  s.clear_num_particles();
+  s.set_min_proposals(7);
+  EXPECT_THAT(ApplySettings(s, {}, /*allow_filter=*/false),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.min_proposals")));
+  s.Clear();
+  s.set_max_backup(1.5);
+  EXPECT_THAT(ApplySettings(s, {}, true),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_backup")));
+  s.Clear();
+  s.set_min_proposals(101);  // more than the 100 default particles
+  EXPECT_THAT(ApplySettings(s, {}, true),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("min_proposals")));
+  // Unset fields keep the base, e.g. the domain's tuned backup.
+  s.Clear();
+  s.set_queries(50);
+  agent::AgentOptions tuned;
+  tuned.planner.max_backup = 0.75;
+  EXPECT_EQ(ApplySettings(s, tuned, false)->planner.max_backup, 0.75);
   s.Clear();
   s.set_time_budget_ms(61000);
   EXPECT_THAT(ApplySettings(s, {}, true),

@@ -13,6 +13,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/light_dark.h"
 #include "core/eval/episode_runner.h"
 #include "core/eval/local_controller.h"
@@ -163,7 +164,7 @@ TEST(LightDarkModelTest, ShippedBundleSucceeds) {
   constexpr int kEpisodes = 8;
   int successes = 0, success_steps = 0;
   for (int e = 0; e < kEpisodes; ++e) {
-    auto agent = agent::Agent::Create(domain, *model, agent::AgentOptions());
+    auto agent = agent::Agent::Create(domain, *model, agent::TunedAgentOptions("lightdark"));
     ASSERT_TRUE(agent.ok()) << agent.status();
     eval::LocalController controller(std::move(*agent));
     auto r = eval::RunEpisode(*domain, controller, 1, e);
