@@ -118,6 +118,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
            resp->set_domain(spec.name);
            resp->set_num_actions(spec.num_actions);
            resp->set_observation_dim(spec.observation_dim);
+           SettingsToProto(options, resp->mutable_settings());
            return absl::OkStatus();
          });
   return call;

@@ -173,6 +173,22 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
   return base;
 }
 
+void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* s) {
+  const planner::PlannerOptions& p = options.planner;
+  s->set_queries(p.max_queries);
+  s->set_time_budget_ms(p.time_budget.count() / 1000.0);
+  s->set_exploration(p.exploration);
+  s->set_action_widening_k(p.action_widening_k);
+  s->set_action_widening_alpha(p.action_widening_alpha);
+  s->set_observation_widening_k(p.observation_widening_k);
+  s->set_observation_widening_alpha(p.observation_widening_alpha);
+  s->set_particles_per_node(p.particles_per_node);
+  s->set_max_depth(p.max_depth);
+  s->set_max_backup(p.max_backup);
+  s->set_num_particles(options.filter.num_particles);
+  s->set_min_proposals(options.filter.min_proposals);
+}
+
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
                                                     const std::string& field) {
   domain::TaskOverrides task;

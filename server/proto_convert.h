@@ -27,6 +27,8 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& set
                                                   agent::AgentOptions base, bool allow_filter,
                                                   const std::string& field = "settings");
 bool HasSettings(const v1::PlannerSettings& settings);
+// Every field of `settings` from `options` (what ApplySettings reads back unchanged).
+void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* settings);
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
                                                     const std::string& field = "task");

@@ -209,6 +209,26 @@ TEST(PlanningServiceTest, IdleSessionsExpire) {
   ExpectCode(Plan(server.stub(), id, &plan), grpc::StatusCode::NOT_FOUND, "expired");
 }
 
+TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
+  InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
+  server.LoadModels(VTS_SOURCE_DIR "/models");
+  const auto reset = [&](const std::string& model, const v1::PlannerSettings& settings) {
+    grpc::ClientContext ctx;
+    v1::ResetRequest req;
+    req.set_model(model);
+    *req.mutable_settings() = settings;
+    v1::ResetResponse resp;
+    EXPECT_TRUE(server.stub().Reset(&ctx, req, &resp).ok()) << model;
+    return resp.settings();
+  };
+  EXPECT_EQ(reset("floor/oracle", {}).max_backup(), 0.0);     // the spec's mean
+  EXPECT_EQ(reset("lightdark/v3", {}).max_backup(), 0.75);    // tuned (docs/lightdark-learned.md)
+  v1::PlannerSettings mean;
+  mean.set_max_backup(0.0);
+  EXPECT_EQ(reset("lightdark/v3", mean).max_backup(), 0.0);   // a request overrides it
+  EXPECT_EQ(reset("lightdark/v3", mean).queries(), 100);
+}
+
 TEST(PlanningServiceTest, ServesTheShippedBundles) {
   const std::vector<ModelSource> sources = ListModelSources(VTS_SOURCE_DIR "/models");
   ASSERT_FALSE(sources.empty());

@@ -85,6 +85,24 @@ TEST(PlanningServiceTest, EveryRpcOnTheHappyPath) {
   ExpectCode(Plan(stub, id, &gone), grpc::StatusCode::NOT_FOUND, "does not exist");
 }
 
+TEST(PlanningServiceTest, ResetReportsTheSessionsSettings) {
+  InProcessServer server;
+  grpc::ClientContext ctx;
+  v1::ResetRequest req;
+  req.set_model("floor/oracle");
+  req.mutable_settings()->set_queries(250);
+  req.mutable_settings()->set_num_particles(300);
+  v1::ResetResponse resp;
+  ASSERT_TRUE(server.stub().Reset(&ctx, req, &resp).ok());
+  const v1::PlannerSettings& s = resp.settings();
+  EXPECT_EQ(s.queries(), 250);        // asked for
+  EXPECT_EQ(s.num_particles(), 300);  // asked for
+  EXPECT_EQ(s.exploration(), 10.0);   // the paper's c
+  EXPECT_EQ(s.max_backup(), 0.0);     // Floor Positioning's tuned backup: the mean
+  EXPECT_EQ(s.particles_per_node(), 100);
+  EXPECT_EQ(s.min_proposals(), 0);
+}
+
 TEST(PlanningServiceTest, UnknownSessionIsNotFoundForEveryRpc) {
   InProcessServer server;
   auto& stub = server.stub();

@@ -98,6 +98,39 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action_widening_alpha")));
 }
 
+TEST(ProtoConvertTest, SettingsRoundTrip) {
+  agent::AgentOptions options;
+  options.planner.max_queries = 321;
+  options.planner.time_budget = std::chrono::microseconds(12500);
+  options.planner.exploration = 3.5;
+  options.planner.action_widening_k = 2.0;
+  options.planner.action_widening_alpha = 0.5;
+  options.planner.observation_widening_k = 5.0;
+  options.planner.observation_widening_alpha = 0.125;
+  options.planner.particles_per_node = 40;
+  options.planner.max_depth = 7;
+  options.planner.max_backup = 0.25;
+  options.filter.num_particles = 200;
+  options.filter.min_proposals = 3;
+  v1::PlannerSettings proto;
+  SettingsToProto(options, &proto);
+  EXPECT_EQ(proto.time_budget_ms(), 12.5);
+  auto back = ApplySettings(proto, {}, /*allow_filter=*/true);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->planner.max_queries, 321);
+  EXPECT_EQ(back->planner.time_budget, std::chrono::microseconds(12500));
+  EXPECT_EQ(back->planner.exploration, 3.5);
+  EXPECT_EQ(back->planner.action_widening_k, 2.0);
+  EXPECT_EQ(back->planner.action_widening_alpha, 0.5);
+  EXPECT_EQ(back->planner.observation_widening_k, 5.0);
+  EXPECT_EQ(back->planner.observation_widening_alpha, 0.125);
+  EXPECT_EQ(back->planner.particles_per_node, 40);
+  EXPECT_EQ(back->planner.max_depth, 7);
+  EXPECT_EQ(back->planner.max_backup, 0.25);
+  EXPECT_EQ(back->filter.num_particles, 200);
+  EXPECT_EQ(back->filter.min_proposals, 3);
+}
+
 TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
   domain::TaskOverrides task;
   task.extra_traps.push_back({1.0f, 0.3f, 0.1f});

@@ -33,8 +33,9 @@ class InProcessServer {
     service_->Shutdown();
   }
 
-  void LoadModels() {
-    ASSERT_TRUE(service_->LoadModels(ListModelSources("")).ok());
+  // The oracles, plus the bundles under `models_dir` if given.
+  void LoadModels(const std::string& models_dir = "") {
+    ASSERT_TRUE(service_->LoadModels(ListModelSources(models_dir)).ok());
     running_.SetServing(true);
   }
 
