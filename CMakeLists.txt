@@ -17,6 +17,14 @@ endif()
 
 option(VTS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VTS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(VTS_WITH_TORCH "Build the LibTorch trainer when LibTorch is installed" ON)
+# scripts/sanitize.sh: "address,undefined" or "thread" instruments our code (not the Debian
+# libraries it links).
+set(VTS_SANITIZE "" CACHE STRING "-fsanitize= value for every target, empty for none")
+if(VTS_SANITIZE)
+  add_compile_options(-fsanitize=${VTS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VTS_SANITIZE})
+endif()
 
 # Warnings apply to our own targets only (vts_warnings), not to third-party headers.
 add_library(vts_warnings INTERFACE)

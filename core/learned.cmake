@@ -16,7 +16,9 @@ target_link_libraries(vts_models
 add_library(vts_quick_eval training/quick_eval.cc)
 target_link_libraries(vts_quick_eval PUBLIC vts_models Threads::Threads PRIVATE vts_warnings)
 
-find_package(Torch QUIET)
+if(VTS_WITH_TORCH)
+  find_package(Torch QUIET)
+endif()
 if(Torch_FOUND)
   add_library(vts_training
     training/floor_data.cc
@@ -33,5 +35,5 @@ if(Torch_FOUND)
   target_link_libraries(vts-train PRIVATE vts_training vts_quick_eval vts_warnings)
   target_compile_options(vts-train PRIVATE -Wno-pedantic)
 else()
-  message(STATUS "LibTorch not found: vts_training and vts-train are not built")
+  message(STATUS "LibTorch not found or VTS_WITH_TORCH off: vts_training and vts-train are not built")
 endif()

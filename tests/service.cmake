@@ -27,8 +27,11 @@ add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
 add_test(NAME service_python_example COMMAND ${VTS_HARNESS} python
          --example ${PROJECT_SOURCE_DIR}/client/python/vts_client_example.py
          --python_stubs ${VTS_PYTHON_OUT})
+set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
+math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_end_to_end_client service_loadgen_smoke
-                     service_python_example PROPERTIES TIMEOUT 180)
+                     service_python_example PROPERTIES TIMEOUT ${vts_service_timeout}
+                     ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
 
 find_program(VTS_DOCKER_COMPOSE docker-compose)
 if(VTS_DOCKER_COMPOSE)

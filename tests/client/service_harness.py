@@ -23,10 +23,14 @@ def fail(message):
     sys.exit(1)
 
 
+# Sanitizer builds run several times slower (scripts/sanitize.sh sets the scale).
+TIMEOUT_SCALE = float(os.environ.get("VTS_TIMEOUT_SCALE", "1"))
+
+
 def run(cmd, timeout=120):
     print("+", " ".join(cmd), flush=True)
     done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                          timeout=timeout)
+                          timeout=timeout * TIMEOUT_SCALE)
     print(done.stdout, flush=True)
     if done.returncode != 0:
         fail(f"{cmd[0]} exited {done.returncode}")
@@ -167,8 +171,9 @@ def scenario_drain(args, workdir):
     server.proc.send_signal(signal.SIGTERM)
     signalled = time.monotonic()
     time.sleep(0.5)
+    # Two seconds, so that a slow start (a loaded machine, a sanitizer build) still makes calls.
     refused = subprocess.run([args.loadgen_bin, "--server", server.address, "--concurrency", "1",
-                              "--warmup_s", "0", "--measure_s", "0.5", "--json",
+                              "--warmup_s", "0", "--measure_s", "2", "--json",
                               os.path.join(workdir, "drain_new.json")],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
     print(refused.stdout)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Builds the suite with sanitizers into build-<kind>/ and runs it (not part of .ci/run: each build
+# takes about as long as the normal one, and the tests run 2-10x slower).
+#   scripts/sanitize.sh address   ASan + UBSan, every test
+#   scripts/sanitize.sh thread    TSan, the service tests (server, client, worker pool, sessions)
+# The LibTorch trainer is left out (Debian's LibTorch is not instrumented), and so are the
+# benchmarks. Our code is instrumented, the Debian libraries it links are not: TSan cannot see
+# gRPC's internal synchronization (absl::Mutex on futexes), so scripts/tsan.supp silences reports
+# that lie wholly inside libgrpc/libgpr.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kind=${1:-address}
+skip=
+case "$kind" in
+  # service_sigterm_drain scrapes /metrics, and Debian's civetweb (prometheus-cpp's HTTP server)
+  # runs its handlers on threads with a fixed small stack that ASan's printf interceptor
+  # overflows (stack-overflow in mg_printf, 2026-12-15): a crash in the uninstrumented library.
+  address) flags=address,undefined; tests='.'; skip='^service_sigterm_drain$' ;;
+  thread) flags=thread; tests='PlanningService|ProtoConvert|PreparePlan|CheckStillWanted|UsablePlanTime|RemoteController|service_' ;;
+  *) echo "usage: scripts/sanitize.sh address|thread" >&2; exit 2 ;;
+esac
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+cmake -S . -B "build-$kind" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DVTS_SANITIZE="$flags" -DVTS_WITH_TORCH=OFF -DVTS_BUILD_BENCHMARKS=OFF -DVTS_TEST_TIMEOUT_SCALE=4
+cmake --build "build-$kind" -j "$(nproc)"
+cd "build-$kind"
+export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export TSAN_OPTIONS="suppressions=$PWD/../scripts/tsan.supp halt_on_error=1 second_deadlock_stack=1"
+ctest --output-on-failure --timeout 900 -j "$(nproc)" -R "$tests" ${skip:+-E "$skip"}
