@@ -21,6 +21,9 @@ vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
 vts_add_test(core/agent/tuned_options_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
+add_test(NAME eval_first_episode_replays
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/eval_replay_test.py
+                 --eval_bin $<TARGET_FILE:vts-eval>)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark_learned.cmake OPTIONAL)

@@ -27,6 +27,9 @@ ABSL_FLAG(std::string, domain, "floor", "domain: floor, lightdark or lightdark-o
 ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
+ABSL_FLAG(int, first_episode, 0,
+          "index of the first episode (seeds derive from the index: --first_episode 35 --episodes 1 "
+          "--render DIR replays episode 35 of a longer run)");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
 // Unset, these three take the domain's tuned values (core/agent/tuned_options.h).
 ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
@@ -84,6 +87,8 @@ absl::Status Run() {
   const std::string render_dir = absl::GetFlag(FLAGS_render);
   const int render_episodes = render_dir.empty() ? 0 : absl::GetFlag(FLAGS_render_episodes);
   if (episodes < 1) return absl::InvalidArgumentError("--episodes must be at least 1");
+  const int first = absl::GetFlag(FLAGS_first_episode);
+  if (first < 0) return absl::InvalidArgumentError("--first_episode must be at least 0");
 
   std::vector<eval::EpisodeResult> results(episodes);
   std::atomic<int> next{0}, done{0};
@@ -106,14 +111,15 @@ absl::Status Run() {
     VTS_ASSIGN_OR_RETURN(auto made, domain::MakeDomain(domain_name, overrides));
     return std::shared_ptr<const domain::Domain>(std::move(made));
   };
-  auto run_episode = [&](int e) -> absl::Status {
+  auto run_episode = [&](int slot) -> absl::Status {
+    const int e = first + slot;
     VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> world, episode_domain(e));
     VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
                          agent::Agent::Create(world, model, options));
     eval::LocalController controller(std::move(agent));
     eval::EpisodeTrace trace;
-    const bool render = e < render_episodes;
-    VTS_ASSIGN_OR_RETURN(results[e],
+    const bool render = slot < render_episodes;
+    VTS_ASSIGN_OR_RETURN(results[slot],
                          eval::RunEpisode(*world, controller, seed, e, render ? &trace : nullptr));
     return render ? eval::RenderEpisode(*world, trace, e, render_dir) : absl::OkStatus();
   };
@@ -140,6 +146,7 @@ absl::Status Run() {
                              {"model", absl::GetFlag(FLAGS_model)},
                              {"planner", planner_name},
                              {"seed", seed},
+                             {"first_episode", first},
                              {"queries", options.planner.max_queries},
                              {"time_budget_ms", absl::GetFlag(FLAGS_time_budget_ms)},
                              {"likelihood", absl::GetFlag(FLAGS_likelihood)},
