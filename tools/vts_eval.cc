@@ -33,7 +33,8 @@ ABSL_FLAG(int, first_episode, 0,
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
 // Unset, these three take the domain's tuned values (core/agent/tuned_options.h).
 ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
-          "filter: particles drawn from P(o) at every resampling, at least (default: tuned)");
+          "filter: particles drawn from P(o) at every resampling, at least "
+          "(default: tuned, 3 for lightdark, 0 otherwise)");
 ABSL_FLAG(std::optional<double>, max_backup, std::nullopt,
           "planner: weight of the best action value in backups, 0 = the Monte Carlo mean "
           "(default: tuned, 0.75 for lightdark, 0 otherwise)");

@@ -222,7 +222,9 @@ TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
     return resp.settings();
   };
   EXPECT_EQ(reset("floor/oracle", {}).max_backup(), 0.0);     // the spec's mean
+  EXPECT_EQ(reset("floor/oracle", {}).min_proposals(), 0);    // the spec's schedule
   EXPECT_EQ(reset("lightdark/v3", {}).max_backup(), 0.75);    // tuned (docs/lightdark-learned.md)
+  EXPECT_EQ(reset("lightdark/v3", {}).min_proposals(), 3);
   v1::PlannerSettings mean;
   mean.set_max_backup(0.0);
   EXPECT_EQ(reset("lightdark/v3", mean).max_backup(), 0.0);   // a request overrides it

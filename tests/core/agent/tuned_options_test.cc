@@ -7,21 +7,23 @@
 namespace vts::agent {
 namespace {
 
-TEST(TunedAgentOptionsTest, LightDarkBlendsTheBestActionIntoBackups) {
+TEST(TunedAgentOptionsTest, LightDarkBlendsBackupsAndKeepsProposing) {
   const AgentOptions tuned = TunedAgentOptions("lightdark");
   EXPECT_EQ(tuned.planner.max_backup, 0.75);
+  EXPECT_EQ(tuned.filter.min_proposals, 3);
   EXPECT_TRUE(tuned.Validate().ok());
   // Everything else is the paper's.
-  AgentOptions expected;
-  expected.planner.max_backup = 0.75;
-  EXPECT_EQ(tuned.planner.max_queries, expected.planner.max_queries);
-  EXPECT_EQ(tuned.planner.exploration, expected.planner.exploration);
-  EXPECT_EQ(tuned.filter.num_particles, expected.filter.num_particles);
-  EXPECT_EQ(tuned.filter.min_proposals, expected.filter.min_proposals);
+  const AgentOptions paper;
+  EXPECT_EQ(tuned.planner.max_queries, paper.planner.max_queries);
+  EXPECT_EQ(tuned.planner.exploration, paper.planner.exploration);
+  EXPECT_EQ(tuned.filter.num_particles, paper.filter.num_particles);
+  EXPECT_EQ(tuned.filter.proposal_fraction, paper.filter.proposal_fraction);
+  EXPECT_EQ(tuned.filter.proposal_decay, paper.filter.proposal_decay);
 }
 
 TEST(TunedAgentOptionsTest, FloorAndUnknownDomainsKeepTheSpecsMeanBackup) {
   EXPECT_EQ(TunedAgentOptions("floor").planner.max_backup, 0.0);
+  EXPECT_EQ(TunedAgentOptions("floor").filter.min_proposals, 0);
   EXPECT_EQ(TunedAgentOptions("no-such-domain").planner.max_backup, 0.0);
   EXPECT_EQ(TunedAgentOptions("floor").planner.max_queries, 100);
   EXPECT_EQ(TunedAgentOptions("floor").planner.exploration, 10.0);
