@@ -213,13 +213,7 @@ TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
   InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
   server.LoadModels(VTS_SOURCE_DIR "/models");
   const auto reset = [&](const std::string& model, const v1::PlannerSettings& settings) {
-    grpc::ClientContext ctx;
-    v1::ResetRequest req;
-    req.set_model(model);
-    *req.mutable_settings() = settings;
-    v1::ResetResponse resp;
-    EXPECT_TRUE(server.stub().Reset(&ctx, req, &resp).ok()) << model;
-    return resp.settings();
+    return NewSession(server.stub(), model, settings).settings();
   };
   EXPECT_EQ(reset("floor/oracle", {}).max_backup(), 0.0);     // the spec's mean
   EXPECT_EQ(reset("floor/oracle", {}).min_proposals(), 0);    // the spec's schedule

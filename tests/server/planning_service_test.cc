@@ -87,13 +87,10 @@ TEST(PlanningServiceTest, EveryRpcOnTheHappyPath) {
 
 TEST(PlanningServiceTest, ResetReportsTheSessionsSettings) {
   InProcessServer server;
-  grpc::ClientContext ctx;
-  v1::ResetRequest req;
-  req.set_model("floor/oracle");
-  req.mutable_settings()->set_queries(250);
-  req.mutable_settings()->set_num_particles(300);
-  v1::ResetResponse resp;
-  ASSERT_TRUE(server.stub().Reset(&ctx, req, &resp).ok());
+  v1::PlannerSettings asked;
+  asked.set_queries(250);
+  asked.set_num_particles(300);
+  const v1::ResetResponse resp = NewSession(server.stub(), "floor/oracle", asked);
   const v1::PlannerSettings& s = resp.settings();
   EXPECT_EQ(s.queries(), 250);        // asked for
   EXPECT_EQ(s.num_particles(), 300);  // asked for

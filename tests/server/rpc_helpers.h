@@ -41,6 +41,19 @@ inline std::string Reset(v1::PlannerService::Stub& stub, uint64_t seed,
   return resp.session_id();
 }
 
+// A new session on `model`: the whole response (its effective settings among them); expects OK.
+inline v1::ResetResponse NewSession(v1::PlannerService::Stub& stub, const std::string& model,
+                                    const v1::PlannerSettings& settings = {}) {
+  grpc::ClientContext ctx;
+  v1::ResetRequest req;
+  req.set_model(model);
+  *req.mutable_settings() = settings;
+  v1::ResetResponse resp;
+  const grpc::Status st = stub.Reset(&ctx, req, &resp);
+  EXPECT_TRUE(st.ok()) << model << ": " << st.error_message();
+  return resp;
+}
+
 inline grpc::Status Observe(v1::PlannerService::Stub& stub, const std::string& id,
                             std::optional<int> action, const v1::Observation& observation) {
   grpc::ClientContext ctx;
