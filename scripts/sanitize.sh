@@ -5,8 +5,8 @@
 #   scripts/sanitize.sh thread    TSan, the service tests (server, client, worker pool, sessions)
 # The LibTorch trainer is left out (Debian's LibTorch is not instrumented), and so are the
 # benchmarks. Our code is instrumented, the Debian libraries it links are not: TSan cannot see
-# gRPC's internal synchronization (absl::Mutex on futexes), so scripts/tsan.supp silences reports
-# that lie wholly inside libgrpc/libgpr.
+# gRPC's internal synchronization (absl::Mutex on futexes), so scripts/tsan.supp drops every
+# report with a gRPC or abseil frame on a stack (what it still checks is said there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-address}

@@ -55,7 +55,8 @@ TEST(CheckStillWantedTest, RefusesAPassedDeadlineAndACancelledCall) {
 TEST(PreparePlanTest, NoDeadlineMeansNoStopTime) {
   std::unique_ptr<Session> session = OracleSession();
   ASSERT_NE(session, nullptr);
-  absl::StatusOr<PlanSetup> setup = PreparePlan(*session, {}, system_clock::time_point::max(), nullptr);
+  absl::StatusOr<PlanSetup> setup =
+      PreparePlan(*session, {}, system_clock::time_point::max(), nullptr);
   ASSERT_TRUE(setup.ok()) << setup.status();
   EXPECT_FALSE(setup->stop.has_deadline());
   EXPECT_FALSE(setup->override_options.has_value());
