@@ -1,5 +1,5 @@
 # File: deploy/prometheus.yml
-# Scrapes vts-server's prometheus-cpp Exposer (--metrics_port 9464) inside the compose network.
+# Scrapes vts-server's metrics endpoint (--metrics_port 9464) inside the compose network.
 global:
   scrape_interval: 5s
 scrape_configs:

@@ -10,12 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-address}
-skip=
 case "$kind" in
-  # service_sigterm_drain scrapes /metrics, and Debian's civetweb (prometheus-cpp's HTTP server)
-  # runs its handlers on threads with a fixed small stack that ASan's printf interceptor
-  # overflows (stack-overflow in mg_printf, 2026-12-15): a crash in the uninstrumented library.
-  address) flags=address,undefined; tests='.'; skip='^service_sigterm_drain$' ;;
+  address) flags=address,undefined; tests='.' ;;
   thread) flags=thread; tests='PlanningService|ProtoConvert|PreparePlan|CheckStillWanted|UsablePlanTime|RemoteController|service_' ;;
   *) echo "usage: scripts/sanitize.sh address|thread" >&2; exit 2 ;;
 esac
@@ -28,4 +24,4 @@ cd "build-$kind"
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export TSAN_OPTIONS="suppressions=$PWD/../scripts/tsan.supp halt_on_error=1 second_deadlock_stack=1"
-ctest --output-on-failure --timeout 900 -j "$(nproc)" -R "$tests" ${skip:+-E "$skip"}
+ctest --output-on-failure --timeout 900 -j "$(nproc)" -R "$tests"

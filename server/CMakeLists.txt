@@ -13,6 +13,7 @@ target_link_libraries(vts_service_convert
 add_library(vts_server
   grpc_server.cc
   metrics.cc
+  metrics_http.cc
   model_registry.cc
   planning_service.cc
   session_ops.cc
@@ -26,5 +27,5 @@ target_link_libraries(vts_server
   PRIVATE vts_warnings absl::str_format)
 
 add_executable(vts-server main.cc)
-target_link_libraries(vts-server PRIVATE vts_server prometheus-cpp::pull vts_warnings
+target_link_libraries(vts-server PRIVATE vts_server vts_warnings
   absl::flags absl::flags_parse absl::flags_reflection)

@@ -6,7 +6,6 @@
 // calls finish within --drain_timeout_s; exit 0.
 //
 //   vts-server --listen 127.0.0.1:50051 --models models --metrics_port 9464
-#include <prometheus/exposer.h>
 #include <signal.h>
 
 #include <chrono>
@@ -21,6 +20,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "server/grpc_server.h"
+#include "server/metrics_http.h"
 #include "server/planning_service.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "host:port to serve gRPC on (port 0: any)");
@@ -134,16 +134,13 @@ absl::Status Run() {
     std::rename((path + ".tmp").c_str(), path.c_str());  // readers never see a partial file
   }
 
-  std::unique_ptr<prometheus::Exposer> exposer;
+  std::unique_ptr<MetricsHttpServer> metrics_http;
   if (const int port = absl::GetFlag(FLAGS_metrics_port); port > 0) {
-    const std::string address = absl::StrCat(HostOf(grpc_options.address), ":", port);
-    try {  // prometheus-cpp reports a failed bind only by exception
-      exposer = std::make_unique<prometheus::Exposer>(address);
-    } catch (const std::exception& e) {
-      return absl::UnavailableError(absl::StrCat("--metrics_port: ", e.what()));
-    }
-    exposer->RegisterCollectable(service->metrics().registry());
-    Log("metrics", address);
+    absl::StatusOr<std::unique_ptr<MetricsHttpServer>> started =
+        MetricsHttpServer::Start(HostOf(grpc_options.address), port, service->metrics().registry());
+    if (!started.ok()) return started.status();
+    metrics_http = std::move(*started);
+    Log("metrics", absl::StrCat(HostOf(grpc_options.address), ":", metrics_http->port()));
   }
 
   const auto load_start = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 // File: metrics.h
-// ServiceMetrics: the Prometheus metrics of the planning service (prometheus-cpp, pulled by an
-// Exposer that main.cc binds to --metrics_port): requests by method and code, request latency, and
+// ServiceMetrics: the Prometheus metrics of the planning service (prometheus-cpp, scraped through
+// MetricsHttpServer on --metrics_port): requests by method and code, request latency, and
 // latency split into queue wait, belief update, network inference and tree search; active, expired
 // and rejected sessions. Network inference (every observation-model call, timed by
 // models::TimedObservationModel) is also part of the belief-update and tree-search times it

@@ -20,6 +20,7 @@ set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harn
 
 add_test(NAME service_sigterm_drain COMMAND ${VTS_HARNESS} drain
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
+add_test(NAME service_metrics_port_bad_requests COMMAND ${VTS_HARNESS} metrics_port)
 add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
@@ -29,7 +30,7 @@ add_test(NAME service_python_example COMMAND ${VTS_HARNESS} python
          --python_stubs ${VTS_PYTHON_OUT})
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
-set_tests_properties(service_sigterm_drain service_end_to_end_client service_loadgen_smoke
+set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_end_to_end_client service_loadgen_smoke
                      service_python_example PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
 

@@ -196,9 +196,59 @@ def scenario_drain(args, workdir):
         fail("server log lacks per-request lines")
 
 
+def http_exchange(port, request_bytes):
+    """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
+    reply = b""
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
+        try:  # the server may answer and close before it read everything (a reset here)
+            s.sendall(request_bytes)
+            s.shutdown(socket.SHUT_WR)
+            while True:
+                chunk = s.recv(65536)
+                if not chunk:
+                    break
+                reply += chunk
+        except OSError:
+            pass
+    first = reply.split(b"\r\n", 1)[0].split(b" ")
+    return int(first[1]) if len(first) >= 2 and first[1].isdigit() else None
+
+
+def scenario_metrics_port(args, workdir):
+    """A browser, port scanner or liveness probe on the metrics port must not kill the server."""
+    metrics_port = free_port()
+    server = Server(args, workdir, "--metrics_port", str(metrics_port))
+    for request, expected in [(b"GET / HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+                              (b"GET /x HTTP/1.1\r\n\r\n", 404),
+                              (b"\x16\x03\x01garbage\r\n\r\n", 400),
+                              (b"GET\r\n\r\n", 400),
+                              (b"POST /metrics HTTP/1.1\r\n\r\n", 405),
+                              (b"GET /metrics/../x HTTP/1.0\r\n\r\n", 404)]:
+        try:
+            code = http_exchange(metrics_port, request)
+        except OSError as e:
+            code = f"no answer ({e})"
+        if code != expected:
+            server.dump()
+            fail(f"{request[:30]!r} on the metrics port: expected {expected}, got {code}")
+        if server.proc.poll() is not None:
+            server.dump()
+            fail(f"vts-server died after {request[:30]!r} on the metrics port")
+    # A connection that sends nothing and one that sends a huge head are cut off, not served forever.
+    with socket.create_connection(("127.0.0.1", metrics_port), timeout=10):
+        pass
+    if http_exchange(metrics_port, b"GET /" + b"a" * 100000) not in (400, None):
+        fail("an oversized request head should get 400 or a closed connection")
+    text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
+    if b"vts_sessions_active" not in text:
+        fail("the metrics endpoint stopped serving after bad requests")
+    run([args.health_bin, "--server", server.address, "--wait_s", "10"], timeout=30)
+    server.stop()
+
+
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python"])
+    parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "metrics_port"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "example", "python_stubs"]:
         parser.add_argument("--" + flag, default="")
