@@ -1,6 +1,6 @@
 # vts_proto: C++ messages and gRPC stubs of proto/vts/v1/planner.proto and the vendored
 # grpc.health.v1 protocol, generated at build time; Python stubs go to build/python/ for
-# client/python and the tests (Debian's protoc + grpc_python_plugin, see SERVICE.md).
+# client/python and the tests (Debian's protoc + grpc_python_plugin, see docs/service.md).
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 find_program(VTS_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)

@@ -3,7 +3,7 @@
 // validate, look up the session and hand the work to the WorkerPool (or finish RESOURCE_EXHAUSTED
 // when its queue is full); workers lock the session, build a StopCondition from the client
 // deadline, the time budget and cancellation, call the Agent, convert and Finish. Nothing here
-// plans or touches particles: that is core/agent. Status codes: shared/spec/SERVICE.md.
+// plans or touches particles: that is core/agent. Status codes: docs/service.md.
 #pragma once
 
 #include <atomic>

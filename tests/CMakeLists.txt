@@ -21,6 +21,10 @@ vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
 vts_add_test(core/agent/tuned_options_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
+# No file names the spec folder outside the repository; every docs/<name>.md §N pointer resolves.
+add_test(NAME docs_self_contained
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/self_contained_test.py
+                 --root ${PROJECT_SOURCE_DIR})
 add_test(NAME eval_first_episode_replays
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/eval_replay_test.py
                  --eval_bin $<TARGET_FILE:vts-eval>)

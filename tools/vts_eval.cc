@@ -1,4 +1,4 @@
-// vts-eval: runs N evaluation episodes in-process (the paper's protocol, shared/spec/VTS.md §7) and
+// vts-eval: runs N evaluation episodes in-process (the paper's protocol, docs/method.md §8) and
 // prints a paper-style table; --json writes the full report, --render writes pictures.
 //
 //   vts-eval --domain floor --model oracle --planner vts --episodes 1000 --seed 1 --json out.json
@@ -48,7 +48,8 @@ ABSL_FLAG(std::string, json, "", "write the JSON report here");
 ABSL_FLAG(std::string, render, "", "write PNG pictures of the first --render_episodes episodes here");
 ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
 ABSL_FLAG(bool, spurious_traps, false,
-          "Light-Dark: two extra 0.5x0.5 traps per episode, told to the planner (spec §2)");
+          "Light-Dark: two extra 0.5x0.5 traps per episode, told to the planner "
+          "(docs/method.md §3)");
 
 namespace {
 

@@ -13,7 +13,7 @@ import os
 import random
 import sys
 
-# Floor Positioning (shared/spec/VTS.md section 1; core/domain/floor_positioning.cc).
+# Floor Positioning (docs/method.md §2; core/domain/floor_positioning.cc).
 WIDTH, HEIGHT, MIDDLE, STEP, NOISE = 2.0, 1.0, 0.5, 0.05, 0.01
 SHORT_WALLS = [(0.4, 0.0, 0.1), (0.4, 0.4, 0.5), (1.2, 0.5, 0.6), (1.2, 0.9, 1.0)]
 COMPASS = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)]

@@ -1,6 +1,6 @@
 // File: tuned_options.h
 // The agent configuration each domain is served and evaluated with: the paper's values
-// (AgentOptions{}, shared/spec/VTS.md §6) except where a measured evaluation chose otherwise.
+// (AgentOptions{}, docs/method.md §7) except where a measured evaluation chose otherwise.
 // Light-Dark backs up 0.75 of the best action's value (docs/lightdark-learned.md, "Backups": with
 // the spec's mean, 94.8 % success under spurious traps) and keeps 3 proposals from P(o) at every
 // resampling (same file, "Proposals": a belief collapsed in the wrong place can recover);

@@ -1,5 +1,5 @@
 // File: particle_filter.h
-// ParticleFilter: the real-step belief update of VTS (shared/spec/VTS.md §5), in three stages a
+// ParticleFilter: the real-step belief update of VTS (docs/method.md §6), in three stages a
 // caller runs in order each step:
 //   Reweight(o_t)        measurement update with Z under the configured likelihood rule;
 //   ResampleIfDue(o_t)   every `resample_every` steps: resample, inject ⌊p·N·decay^t⌋ proposals

@@ -3,7 +3,7 @@
 // y = 0.5 into two floors that look alike except in the 0.1-high bands next to walls. The agent must
 // find out which floor it is on and walk to that floor's goal, avoiding that floor's trap.
 // State (x, y); 8 compass actions of 0.05; observation = distances to the nearest wall left, down,
-// right and up plus N(0, 0.01²) noise. Geometry and rules: shared/spec/VTS.md §1.
+// right and up plus N(0, 0.01²) noise. Geometry and rules: docs/method.md §2.
 #pragma once
 
 #include <array>

@@ -1,11 +1,11 @@
 // File: hallway_renderer.h
-// HallwayRenderer: the project's own first-person view of the 3D Light-Dark hallway (VTS.md §2.1),
-// standing in for the Stanford 2D-3D-S scans of the paper. A ray caster over a closed floor plan
-// (corridor y∈[0.25,1.5], three pockets cut into the wall band y<0.25) with vertical walls, floor and
-// ceiling, and fixed procedural textures (coloured wall panels that change along x, coloured pocket
-// walls, tinted floor tiles, ceiling lights) so that places along the hallway look different.
-// Renders a supersampled image and area-downsamples it; deterministic, no noise (noise is the
-// domain's sensor model, see light_dark.h).
+// HallwayRenderer: the project's own first-person view of the 3D Light-Dark hallway (docs/method.md
+// §3.1), standing in for the Stanford 2D-3D-S scans of the paper. A ray caster over a closed floor
+// plan (corridor y∈[0.25,1.5], three pockets cut into the wall band y<0.25) with vertical walls,
+// floor and ceiling, and fixed procedural textures (coloured wall panels that change along x,
+// coloured pocket walls, tinted floor tiles, ceiling lights) so that places along the hallway look
+// different. Renders a supersampled image and area-downsamples it; deterministic, no noise (noise
+// is the domain's sensor model, see light_dark.h).
 #pragma once
 
 #include <array>

@@ -1,9 +1,9 @@
 // File: image_dataset.h
-// Pose-indexed image folders (VTS.md §2.1): the format in which a user can bring real captured
-// Light-Dark images, and in which the renderer exports its own. A folder holds PNG (or JPEG) files
-// named `<x>_<y>_<θ>.png` (4 decimals) and, optionally, an `index.csv` with header `file,x,y,theta`
-// giving full-precision poses; the loader prefers the index and otherwise parses the file names.
-// Images are RGB8 HWC in memory (OpenCV's BGR only on disk).
+// Pose-indexed image folders (docs/method.md §3.1): the format in which a user can bring real
+// captured Light-Dark images, and in which the renderer exports its own. A folder holds PNG (or
+// JPEG) files named `<x>_<y>_<θ>.png` (4 decimals) and, optionally, an `index.csv` with header
+// `file,x,y,theta` giving full-precision poses; the loader prefers the index and otherwise parses
+// the file names. Images are RGB8 HWC in memory (OpenCV's BGR only on disk).
 #pragma once
 
 #include <string>

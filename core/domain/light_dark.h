@@ -1,5 +1,5 @@
 // File: light_dark.h
-// 3D Light-Dark (VTS paper §5.2; shared/spec/VTS.md §2): a robot in an 8.5×1.5 m hallway must walk
+// 3D Light-Dark (VTS paper §5.2; docs/method.md §3): a robot in an 8.5×1.5 m hallway must walk
 // into the goal pocket cut into the south wall band, avoiding two trap pockets, from first-person
 // 32×32 RGB images. South of y = 0.75 it is "dark": the images are corrupted (salt-and-pepper, or
 // an occluding square in the occlusion variant), so the agent must first localize in the light.

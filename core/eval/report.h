@@ -1,5 +1,5 @@
 // File: report.h
-// Summary statistics of an evaluation in the paper's protocol (shared/spec/VTS.md §7): success
+// Summary statistics of an evaluation in the paper's protocol (docs/method.md §8): success
 // rate, and reward, steps, planning time and particle distance averaged over successful episodes
 // (the paper's convention) and over all episodes (`_all`), with standard errors. ToJson() is the
 // machine-readable report of vts-eval and vts-client; FormatTable() is the paper-style table.

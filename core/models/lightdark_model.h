@@ -1,5 +1,5 @@
 // File: lightdark_model.h
-// The learned 3D Light-Dark observation model (shared/spec/VTS.md §3), torch-free: a small conv
+// The learned 3D Light-Dark observation model (docs/method.md §4), torch-free: a small conv
 // encoder (hand-written im2col + Eigen GEMM, run once per real observation) feeding Z's observation
 // branch, and the per-particle MLPs on the Mlp AVX2 kernels. G is a CVAE over the encoder's
 // FEATURE vector given (x, y, cos θ, sin θ), so the tree never decodes an image.

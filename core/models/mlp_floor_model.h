@@ -1,5 +1,5 @@
 // File: mlp_floor_model.h
-// The learned Floor Positioning observation model (Z, P and G of shared/spec/VTS.md §3) evaluated
+// The learned Floor Positioning observation model (Z, P and G of docs/method.md §4) evaluated
 // with the torch-free Mlp kernels from a model bundle. FloorArchitecture and FloorNormalization are
 // the manifest's description of the networks; the trainer (core/training) builds its torch modules
 // from the same struct, so training and inference cannot disagree on layer sizes or tensor names.

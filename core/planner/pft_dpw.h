@@ -1,6 +1,6 @@
 // File: pft_dpw.h
 // PftDpwPlanner: particle filter tree search with double progressive widening (Sunberg &
-// Kochenderfer's PFT-DPW as VTS uses it, shared/spec/VTS.md §6). Belief nodes hold particle sets;
+// Kochenderfer's PFT-DPW as VTS uses it, docs/method.md §7). Belief nodes hold particle sets;
 // a new belief node moves its parent's particles with the domain's transition, imagines one
 // observation with G from one particle, reweights every particle with Z under the same likelihood
 // rule as the filter, and resamples to uniform. The root action is the child with the highest Q.

@@ -1,6 +1,6 @@
 // File: planner_options.h
 // PlannerOptions: the PFT-DPW parameters, with the paper's values as defaults
-// (shared/spec/VTS.md §6), and Validate() against the limits a service accepts.
+// (docs/method.md §7), and Validate() against the limits a service accepts.
 #pragma once
 
 #include <chrono>

@@ -1,6 +1,6 @@
 // File: floor_data.h
 // Training batches for the Floor Positioning networks, drawn on the fly from the true sensor
-// (shared/spec/VTS.md §4): true pairs (s*, o) with half the states in the wall bands and half
+// (docs/method.md §5): true pairs (s*, o) with half the states in the wall bands and half
 // anywhere, K perturbed particles per pair (each paired with its own pair's observation), and for G
 // a few states with many noisy observations each. All randomness comes from a vts::Rng, so a batch
 // is a pure function of the seed it was drawn with. Tensors are normalized as in the bundle.

@@ -1,6 +1,6 @@
 // File: floor_trainer.h
 // TrainFloorModels: offline training of the Floor Positioning Z, P (adversarial, DualSMC style) and
-// G (CVAE with a learned output scale), shared/spec/VTS.md §4, ending in a model bundle. Every step
+// G (CVAE with a learned output scale), docs/method.md §5, ending in a model bundle. Every step
 // draws its batch from an Rng seeded by (seed, step), so a run is deterministic under --seed and a
 // resumed run continues exactly where the checkpoint left off. Losses go to train_log.csv in the
 // output folder; a progress line with losses goes to stderr.

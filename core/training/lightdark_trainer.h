@@ -1,7 +1,7 @@
 // File: lightdark_trainer.h
-// TrainLightDarkModels: offline training of the 3D Light-Dark Z, P (spec §4: P trained to fool Z;
-// Z against uniform free states by default, or the spec's negatives — perturbed particles, σ 0.1
-// in the dark and 0.01 in the light, each paired with its own sample's observation, and P's
+// TrainLightDarkModels: offline training of the 3D Light-Dark Z, P (docs/method.md §5: P trained to
+// fool Z; Z against uniform free states by default, or the spec's negatives — perturbed particles,
+// σ 0.1 in the dark and 0.01 in the light, each paired with its own sample's observation, and P's
 // proposals; noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a
 // CVAE over the encoder feature on 40% noise). Deterministic under the seed; writes the bundle,
 // train_log.csv, loadable bundle snapshots (checkpoint/bundle_<step>) and a resumable checkpoint
