@@ -177,11 +177,11 @@ void MetricsHttpServer::Answer(int fd) {
   const std::string head = ReadHead(fd, until);
   if (head.empty()) return;  // a probe that only connects
   const HttpAnswer answer = AnswerMetricsRequest(head, *registry_);
-  std::string response = absl::StrCat(
-      "HTTP/1.1 ", answer.code, " ", Reason(answer.code), "\r\n",
-      answer.code == 200 ? "Content-Type: text/plain; version=0.0.4\r\n"
-                         : "Content-Type: text/plain\r\n",
-      "Content-Length: ", answer.body.size(), "\r\nConnection: close\r\n\r\n");
+  std::string response =
+      absl::StrCat("HTTP/1.1 ", answer.code, " ", Reason(answer.code), "\r\n",
+                   answer.code == 200 ? "Content-Type: text/plain; version=0.0.4\r\n"
+                                      : "Content-Type: text/plain\r\n",
+                   "Content-Length: ", answer.body.size(), "\r\nConnection: close\r\n\r\n");
   if (!answer.head_only) response += answer.body;
   WriteAll(fd, response, until);
 }

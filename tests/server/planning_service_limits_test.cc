@@ -177,12 +177,15 @@ TEST(PlanningServiceTest, ClientDeadlineIsHonoured) {
 
 TEST(PlanningServiceTest, HealthIsNotServingUntilModelsAreWarm) {
   InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
+  const std::string planner = v1::PlannerService::service_full_name();
   EXPECT_EQ(server.Health(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_EQ(server.Health(planner), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
   grpc::Status st;
   Reset(server.stub(), 1, &st);
   ExpectCode(st, grpc::StatusCode::UNAVAILABLE, "warming");
   server.LoadModels();
   EXPECT_EQ(server.Health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_EQ(server.Health(planner), grpc::health::v1::HealthCheckResponse::SERVING);
   EXPECT_FALSE(Reset(server.stub(), 1).empty());
 }
 

@@ -48,11 +48,14 @@ class InProcessServer {
     return o;
   }
 
-  grpc::health::v1::HealthCheckResponse::ServingStatus Health() {
+  // For the whole server ("") or one service by its full name.
+  grpc::health::v1::HealthCheckResponse::ServingStatus Health(const std::string& service = "") {
     grpc::ClientContext ctx;
     grpc::health::v1::HealthCheckRequest req;
+    req.set_service(service);
     grpc::health::v1::HealthCheckResponse resp;
-    EXPECT_TRUE(health_->Check(&ctx, req, &resp).ok());
+    const grpc::Status st = health_->Check(&ctx, req, &resp);
+    EXPECT_TRUE(st.ok()) << "health of '" << service << "': " << st.error_message();
     return resp.status();
   }
 
