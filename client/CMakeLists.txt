@@ -1,6 +1,7 @@
 # client/: RemoteController (an eval::Controller over gRPC) and the binaries vts-client
-# (evaluation against a server), vts-loadgen (perf_analyzer-style load) and vts-health (health
-# probe for Docker and scripts). Python example and stubs: client/python, build/python.
+# (evaluation against a server), vts-loadgen (perf_analyzer-style load), vts-health (health
+# probe for Docker and scripts) and vts-world (a simulated world on stdin/stdout for clients in
+# other languages). Python package: client/python.
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 
@@ -20,3 +21,7 @@ target_link_libraries(vts-loadgen PRIVATE vts_client vts_server vts_warnings abs
 add_executable(vts-health vts_health.cc)
 target_link_libraries(vts-health PRIVATE vts_proto gRPC::grpc++ vts_warnings absl::flags
   absl::flags_parse)
+
+add_executable(vts-world vts_world.cc)
+target_link_libraries(vts-world PRIVATE vts_eval vts_warnings absl::flags absl::flags_parse
+  absl::strings nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread libopenblas-dev
   prometheus-cpp-dev
   python3 python3-grpcio python3-protobuf python3-numpy
+  python3-venv python3-pip python3-setuptools python3-wheel openssl
   docker-compose
 )
 missing=()

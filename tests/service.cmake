@@ -1,7 +1,8 @@
 # Tests of the planning service (server/, client/, deploy/): GoogleTest binaries for the RPCs and
 # the remote controller, plus process-level tests that start the real vts-server on 127.0.0.1 (a
 # free port chosen by the server, read back from --port_file) and drive it with vts-client,
-# vts-loadgen and the Python example, and that check SIGTERM drains and exits 0.
+# vts-loadgen and the Python package (installed into a fresh venv), and that check SIGTERM drains
+# and exits 0.
 if(NOT TARGET vts_server)
   return()
 endif()
@@ -25,13 +26,14 @@ add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
-add_test(NAME service_python_example COMMAND ${VTS_HARNESS} python
-         --example ${PROJECT_SOURCE_DIR}/client/python/vts_client_example.py
-         --python_stubs ${VTS_PYTHON_OUT})
+add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
+         --world_bin $<TARGET_FILE:vts-world> --python_package ${PROJECT_SOURCE_DIR}/client/python
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
-set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_end_to_end_client service_loadgen_smoke
-                     service_python_example PROPERTIES TIMEOUT ${vts_service_timeout}
+set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests
+                     service_end_to_end_client service_loadgen_smoke
+                     service_python_package PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
 
 find_program(VTS_DOCKER_COMPOSE docker-compose)

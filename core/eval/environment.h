@@ -23,6 +23,10 @@ class Environment {
   // Draws a start state with `seed` and returns the first observation.
   Observation Reset(uint64_t seed);
   EnvironmentStep Step(int action);
+  // A fresh sensor reading in the current state, and a way to put the world in a chosen state
+  // (vts-world's `set`, for checking other simulators against this one).
+  Observation Sense() { return domain_.Sense(state_, rng_); }
+  void set_state(const Eigen::RowVectorXf& state) { state_ = state; }
 
   const Eigen::RowVectorXf& state() const { return state_; }
   int steps() const { return steps_; }

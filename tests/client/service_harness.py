@@ -9,6 +9,7 @@ import argparse
 import atexit
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -136,11 +137,36 @@ def scenario_loadgen(args, workdir):
 
 
 def scenario_python(args, workdir):
+    """client/python installed into a clean venv (Debian's Python, offline), its tests run from a
+    copy (so that the installed package is what they import), then both examples."""
+    package = os.path.join(workdir, "package")
+    shutil.copytree(args.python_package, package, ignore=shutil.ignore_patterns(
+        "build", "*.egg-info", "__pycache__"))
+    venv = os.path.join(workdir, "venv")
+    run(["/usr/bin/python3", "-m", "venv", "--system-site-packages", venv])
+    python = os.path.join(venv, "bin", "python")
+    os.environ["VTS_PROTO_DIR"] = args.proto_dir
+    run([python, "-m", "pip", "install", "--no-build-isolation", "--no-index", "--quiet", package],
+        timeout=300)
+    tests = os.path.join(workdir, "tests_only")
+    shutil.copytree(os.path.join(package, "tests"), os.path.join(tests, "tests"))
+    os.environ.update(VTS_SERVER_BIN=args.server_bin, VTS_WORLD_BIN=args.world_bin,
+                      VTS_MODELS=args.models)
+    run([python, "-c", "import vts_client, sys; assert '/venv/' in vts_client.__file__, "
+         "vts_client.__file__"])
+    run([python, "-m", "unittest", "discover", "-s", os.path.join(tests, "tests"), "-t", tests],
+        timeout=600)
     server = Server(args, workdir, "--log_requests=false")
-    out = run(["/usr/bin/python3", args.example, "--server", server.address, "--stubs",
-               args.python_stubs, "--episodes", "2", "--seed", "3", "--require_goal"])
+    examples = os.path.join(package, "examples")
+    out = run([python, os.path.join(examples, "floor_episode.py"), "--server", server.address,
+               "--episodes", "2", "--seed", "3", "--require_goal"])
+    if out.count("reached the goal") != 2:
+        fail("the Floor example did not report two outcomes")
+    out = run([python, os.path.join(examples, "light_dark_episode.py"), "--server", server.address,
+               "--world", args.world_bin, "--model", "lightdark/v3", "--seed", "2",
+               "--require_goal"], timeout=300)
     if "reached the goal" not in out:
-        fail("the Python example did not report an outcome")
+        fail("the Light-Dark example did not report an outcome")
     server.stop()
 
 
@@ -250,7 +276,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "metrics_port"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
-                 "loadgen_bin", "example", "python_stubs"]:
+                 "loadgen_bin", "world_bin", "python_package", "proto_dir"]:
         parser.add_argument("--" + flag, default="")
     args = parser.parse_args()
     os.makedirs(args.workdir or tempfile.gettempdir(), exist_ok=True)

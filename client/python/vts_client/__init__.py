@@ -1,0 +1,12 @@
+"""Python client of the vts planning service: PlannerClient/Session, observation builders for
+Floor Positioning (4-value vectors) and 3D Light-Dark (camera frames, raw or PNG), and a
+Floor Positioning world simulated exactly as the C++ one."""
+from vts_client.channel import TlsOptions, grpc_target
+from vts_client.client import PlannerClient, RetryPolicy, Session
+from vts_client.floor import FloorWorld
+from vts_client.observations import floor_observation, image_observation, vector_observation
+from vts_client.png import encode_png
+from vts_client.world_process import WorldProcess
+
+__all__ = ["PlannerClient", "RetryPolicy", "Session", "TlsOptions", "grpc_target", "FloorWorld",
+           "floor_observation", "image_observation", "vector_observation", "encode_png", "WorldProcess"]
