@@ -1,52 +1,107 @@
 # File: deploy/docker-compose.yml
-# vts-server, a one-shot vts-client evaluation job against it, and Prometheus scraping the server's
-# metrics port. Validate offline with: docker-compose -f deploy/docker-compose.yml config -q
+# A replica fleet: Redis holding every session, three vts-server replicas that any call can reach,
+# HAProxy balancing each gRPC call across them (deploy/haproxy.cfg), Prometheus scraping every
+# replica and the proxy, and a one-shot vts-client evaluation through the proxy.
+# Validate offline with: docker-compose -f deploy/docker-compose.yml config -q
 # Run (where a container engine exists): docker-compose -f deploy/docker-compose.yml up --build
-version: "3.8"
+# Clients reach the fleet at localhost:50051 (the proxy); docs/scaling.md sizes it.
+
+x-replica: &replica
+  # Each replica names the build (a cache hit after the first) so none tries to pull vts:latest.
+  build:
+    context: ..
+    dockerfile: deploy/Dockerfile
+  image: vts:latest
+  # The sessions live in Redis, so a drain need not keep serving them here (--drain_sessions_s 0):
+  # the other replicas do. --max_sessions is the cap of the whole fleet.
+  command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--metrics_port", "9464",
+            "--session_store", "redis://redis:6379", "--workers", "2", "--max_sessions", "1000",
+            "--idle_timeout_s", "600", "--drain_sessions_s", "0", "--drain_timeout_s", "10"]
+  depends_on:
+    redis:
+      condition: service_healthy
+  stop_signal: SIGTERM
+  stop_grace_period: 15s
+  restart: unless-stopped
+  healthcheck:
+    test: ["CMD", "/opt/vts/build/bin/vts-health", "--server", "127.0.0.1:50051"]
+    interval: 10s
+    timeout: 5s
+    retries: 3
+    start_period: 60s
 
 services:
-  server:
-    build:
-      context: ..
-      dockerfile: deploy/Dockerfile
-    image: vts:latest
-    command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--metrics_port", "9464",
-              "--workers", "2", "--max_sessions", "1000", "--idle_timeout_s", "600",
-              "--drain_timeout_s", "10"]
+  redis:
+    image: redis:7.0.15-bookworm
+    # Every acknowledged session write is on disk before the reply (fsync always): a Redis restart
+    # loses no decision. docs/scaling.md weighs this against everysec.
+    command: ["redis-server", "--appendonly", "yes", "--appendfsync", "always", "--save", "",
+              "--maxmemory-policy", "noeviction"]
+    volumes:
+      - redis-data:/data
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 5s
+      timeout: 3s
+      retries: 5
+    restart: unless-stopped
+
+  replica1:
+    <<: *replica
+
+  replica2:
+    <<: *replica
+
+  replica3:
+    <<: *replica
+
+  proxy:
+    image: haproxy:2.6.12
+    volumes:
+      - ./haproxy.cfg:/usr/local/etc/haproxy/haproxy.cfg:ro
+    environment:
+      VTS_PROXY_LISTEN: ":50051"
+      VTS_PROXY_STATS: ":8404"
+      VTS_REPLICA_1: "replica1:50051"
+      VTS_REPLICA_2: "replica2:50051"
+      VTS_REPLICA_3: "replica3:50051"
+      # Docker's embedded DNS: a replica recreated with a new address is found again.
+      VTS_DNS_RESOLVER: "127.0.0.11:53"
     ports:
       - "50051:50051"
-      - "9464:9464"
-    stop_signal: SIGTERM
-    stop_grace_period: 15s
-    healthcheck:
-      test: ["CMD", "/opt/vts/build/bin/vts-health", "--server", "127.0.0.1:50051"]
-      interval: 10s
-      timeout: 5s
-      retries: 3
-      start_period: 60s
+      - "8404:8404"
+    depends_on:
+      - replica1
+      - replica2
+      - replica3
+    restart: unless-stopped
 
   client:
     image: vts:latest
     depends_on:
-      - server
+      - proxy
     entrypoint: ["/bin/sh", "-c"]
     command:
       - >-
-        /opt/vts/build/bin/vts-health --server server:50051 --wait_s 120 &&
-        /opt/vts/build/bin/vts-client --server server:50051 --domain floor --model floor/oracle
-        --episodes 100 --concurrency 4 --seed 1 --json /results/client.json
+        /opt/vts/build/bin/vts-health --server proxy:50051 --wait_s 120 &&
+        /opt/vts/build/bin/vts-client --server proxy:50051 --domain floor --model floor/oracle
+        --episodes 100 --concurrency 8 --seed 1 --json /results/client.json
     volumes:
       - results:/results
     restart: "no"
 
   prometheus:
-    image: prom/prometheus:latest
+    image: prom/prometheus:v2.45.0
     volumes:
       - ./prometheus.yml:/etc/prometheus/prometheus.yml:ro
     ports:
       - "9090:9090"
     depends_on:
-      - server
+      - replica1
+      - replica2
+      - replica3
+      - proxy
 
 volumes:
+  redis-data: {}
   results: {}
