@@ -1,7 +1,8 @@
 # client/: RemoteController (an eval::Controller over gRPC) and the binaries vts-client
 # (evaluation against a server), vts-loadgen (perf_analyzer-style load), vts-health (health
 # probe for Docker and scripts) and vts-world (a simulated world on stdin/stdout for clients in
-# other languages). Python package: client/python.
+# other languages). Python package: client/python;
+# Node.js client: client/node.
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 

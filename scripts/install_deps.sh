@@ -10,8 +10,12 @@ PACKAGES=(
   prometheus-cpp-dev
   python3 python3-grpcio python3-protobuf python3-numpy
   python3-venv python3-pip python3-setuptools python3-wheel openssl
+  nodejs
   docker-compose
 )
+# Debian's npm, unless the installed nodejs already brings its own (NodeSource's does, and
+# conflicts with Debian's npm package).
+command -v npm >/dev/null || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,8 +1,8 @@
 # Tests of the planning service (server/, client/, deploy/): GoogleTest binaries for the RPCs and
 # the remote controller, plus process-level tests that start the real vts-server on 127.0.0.1 (a
 # free port chosen by the server, read back from --port_file) and drive it with vts-client,
-# vts-loadgen and the Python package (installed into a fresh venv), and that check SIGTERM drains
-# and exits 0.
+# vts-loadgen, the Python package (installed into a fresh venv) and the Node.js client, and that
+# check SIGTERM drains and exits 0.
 if(NOT TARGET vts_server)
   return()
 endif()
@@ -29,11 +29,15 @@ add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
 add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
          --world_bin $<TARGET_FILE:vts-world> --python_package ${PROJECT_SOURCE_DIR}/client/python
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+add_test(NAME service_node_client COMMAND ${VTS_HARNESS} node
+         --world_bin $<TARGET_FILE:vts-world> --node_package ${PROJECT_SOURCE_DIR}/client/node
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto --npm_cache ${CMAKE_CURRENT_BINARY_DIR}/npm_cache)
+set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests
                      service_end_to_end_client service_loadgen_smoke
-                     service_python_package PROPERTIES TIMEOUT ${vts_service_timeout}
+                     service_python_package service_node_client PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
 
 find_program(VTS_DOCKER_COMPOSE docker-compose)

@@ -28,10 +28,10 @@ def fail(message):
 TIMEOUT_SCALE = float(os.environ.get("VTS_TIMEOUT_SCALE", "1"))
 
 
-def run(cmd, timeout=120):
+def run(cmd, timeout=120, cwd=None):
     print("+", " ".join(cmd), flush=True)
     done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                          timeout=timeout * TIMEOUT_SCALE)
+                          timeout=timeout * TIMEOUT_SCALE, cwd=cwd)
     print(done.stdout, flush=True)
     if done.returncode != 0:
         fail(f"{cmd[0]} exited {done.returncode}")
@@ -170,6 +170,26 @@ def scenario_python(args, workdir):
     server.stop()
 
 
+def scenario_node(args, workdir):
+    """client/node: `npm ci` from the committed lockfile (the npm cache kept under the build tree,
+    so later runs need no network), then a Floor episode against the real server."""
+    node, npm = shutil.which("node"), shutil.which("npm")
+    if not node or not npm:
+        print("SKIP: node or npm not on PATH; scripts/install_deps.sh installs nodejs and npm")
+        sys.exit(77)
+    package = os.path.join(workdir, "node")
+    shutil.copytree(args.node_package, package, ignore=shutil.ignore_patterns("node_modules"))
+    run([npm, "ci", "--cache", args.npm_cache, "--prefer-offline", "--no-audit", "--no-fund"],
+        cwd=package, timeout=300)
+    server = Server(args, workdir, "--log_requests=false")
+    out = run([node, os.path.join(package, "floor_episode.js"), "--server", server.address,
+               "--world", args.world_bin, "--proto", args.proto_dir, "--episodes", "2",
+               "--seed", "3", "--require_goal"])
+    if out.count("reached the goal") != 2:
+        fail("the Node.js client did not report two outcomes")
+    server.stop()
+
+
 def scenario_drain(args, workdir):
     metrics_port = free_port()
     server = Server(args, workdir, "--metrics_port", str(metrics_port), "--drain_sessions_s", "30")
@@ -274,9 +294,11 @@ def scenario_metrics_port(args, workdir):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "metrics_port"])
+    parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
+                                             "metrics_port"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
-                 "loadgen_bin", "world_bin", "python_package", "proto_dir"]:
+                 "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
+                 "npm_cache"]:
         parser.add_argument("--" + flag, default="")
     args = parser.parse_args()
     os.makedirs(args.workdir or tempfile.gettempdir(), exist_ok=True)
