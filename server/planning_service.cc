@@ -141,9 +141,9 @@ grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* 
            std::lock_guard<std::mutex> lock(session->mutex);
            if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok())
              return st;
-           std::optional<int> action;
-           if (req->has_executed_action()) action = req->executed_action();
-           return ObserveLocked(*session, action, observation, metrics_, resp);
+           absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
+           if (!action.ok()) return action.status();
+           return ObserveLocked(*session, *action, observation, metrics_, resp);
          });
   return call;
 }
@@ -190,10 +190,10 @@ grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerCo
            absl::StatusOr<PlanSetup> setup =
                PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
            if (!setup.ok()) return setup.status();
-           std::optional<int> action;
-           if (req->has_executed_action()) action = req->executed_action();
+           absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
+           if (!action.ok()) return action.status();
            absl::Status st =
-               ObserveLocked(*session, action, observation, metrics_, resp->mutable_observe());
+               ObserveLocked(*session, *action, observation, metrics_, resp->mutable_observe());
            if (!st.ok()) return st;
            resp->mutable_plan()->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
            return PlanLocked(*session, std::move(*setup), ws, metrics_, resp->mutable_plan());

@@ -57,9 +57,9 @@ absl::Status CheckStillWanted(std::chrono::system_clock::time_point deadline,
 absl::StatusOr<microseconds> UsablePlanTime(microseconds remaining) {
   const microseconds usable = remaining - std::min(remaining / 5, kMaxReserve);
   if (usable < kMinPlanTime) {
-    return absl::DeadlineExceededError(absl::StrCat("the client deadline leaves ",
-                                                    remaining.count(), " us; planning needs at least ",
-                                                    kMinPlanTime.count(), " us"));
+    return absl::DeadlineExceededError(
+        absl::StrCat("the client deadline leaves ", remaining.count(),
+                     " us; planning needs at least ", kMinPlanTime.count(), " us"));
   }
   return usable;
 }
@@ -69,9 +69,8 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
                                       const std::atomic<bool>* cancelled) {
   PlanSetup setup;
   if (HasSettings(settings)) {
-    VTS_ASSIGN_OR_RETURN(setup.override_options,
-                         ApplySettings(settings, session.agent->options(),
-                                       /*allow_filter=*/false, "settings"));
+    VTS_ASSIGN_OR_RETURN(setup.override_options, ApplySettings(settings, session.agent->options(),
+                                                               /*allow_filter=*/false, "settings"));
   }
   setup.stop.WithCancelFlag(cancelled);
   if (deadline != std::chrono::system_clock::time_point::max()) {
@@ -81,6 +80,21 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
     setup.stop.WithDeadline(std::chrono::steady_clock::now() + usable);
   }
   return setup;
+}
+
+absl::StatusOr<std::optional<int>> ExecutedMove(bool has_first_observation,
+                                                std::optional<int> executed_action,
+                                                bool reobserve) {
+  if (executed_action.has_value() && reobserve) {
+    return absl::InvalidArgumentError(
+        "executed_action and reobserve: set one (a move was made, or the robot stayed put)");
+  }
+  if (!executed_action.has_value() && !reobserve && has_first_observation) {
+    return absl::InvalidArgumentError(
+        "executed_action: is required after the first observation of an episode; set reobserve "
+        "to update the belief without a move");
+  }
+  return executed_action;
 }
 
 absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,

@@ -45,6 +45,20 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
                                       std::chrono::system_clock::time_point deadline,
                                       const std::atomic<bool>* cancelled);
 
+// The move an observation follows: `executed_action`, or none for the episode's first observation
+// or a deliberate re-observation (`reobserve`). After the first observation a missing action is
+// INVALID_ARGUMENT naming executed_action, rather than being taken silently as "did not move".
+absl::StatusOr<std::optional<int>> ExecutedMove(bool has_first_observation,
+                                                std::optional<int> executed_action, bool reobserve);
+template <typename ObserveRequest>  // v1::ObserveRequest or v1::ObserveAndPlanRequest
+absl::StatusOr<std::optional<int>> ExecutedMove(const Session& session,
+                                                const ObserveRequest& request) {
+  return ExecutedMove(
+      session.agent->has_observation(),
+      request.has_executed_action() ? std::optional<int>(request.executed_action()) : std::nullopt,
+      request.reobserve());
+}
+
 // Session mutex held by the caller.
 absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
                            const Observation& observation, ServiceMetrics& metrics,

@@ -235,6 +235,45 @@ TEST(PlanningServiceTest, ResetValidatesModelSettingsAndTask) {
   EXPECT_EQ(server.service().sessions().size(), 0);
 }
 
+TEST(PlanningServiceTest, LaterObservationsNameTheirMoveOrSayTheyReobserve) {
+  InProcessServer server;
+  auto& stub = server.stub();
+  const std::string id = Reset(stub, 5);
+  ASSERT_TRUE(Observe(stub, id, std::nullopt, Vector(kObservation)).ok());
+  const v1::GetBeliefResponse before = Belief(stub, id);
+  ExpectCode(Observe(stub, id, std::nullopt, Vector(kObservation)),
+             grpc::StatusCode::INVALID_ARGUMENT, "executed_action: is required");
+  {
+    grpc::ClientContext ctx;
+    v1::ObserveAndPlanRequest req;
+    req.set_session_id(id);
+    *req.mutable_observation() = Vector(kObservation);
+    v1::ObserveAndPlanResponse resp;
+    ExpectCode(stub.ObserveAndPlan(&ctx, req, &resp), grpc::StatusCode::INVALID_ARGUMENT,
+               "executed_action: is required");
+  }
+  {
+    grpc::ClientContext ctx;
+    v1::ObserveRequest req;
+    req.set_session_id(id);
+    req.set_executed_action(1);
+    req.set_reobserve(true);
+    *req.mutable_observation() = Vector(kObservation);
+    v1::ObserveResponse resp;
+    ExpectCode(stub.Observe(&ctx, req, &resp), grpc::StatusCode::INVALID_ARGUMENT, "set one");
+  }
+  ExpectSameBelief(before, Belief(stub, id));
+  grpc::ClientContext ctx;
+  v1::ObserveRequest req;
+  req.set_session_id(id);
+  req.set_reobserve(true);
+  *req.mutable_observation() = Vector(kObservation);
+  v1::ObserveResponse resp;
+  const grpc::Status st = stub.Observe(&ctx, req, &resp);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  EXPECT_EQ(resp.step(), before.step());  // weights only: no motion step
+}
+
 TEST(PlanningServiceTest, PlanBeforeObserveIsFailedPrecondition) {
   InProcessServer server;
   auto& stub = server.stub();
