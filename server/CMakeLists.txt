@@ -12,6 +12,7 @@ target_link_libraries(vts_service_convert
 
 add_library(vts_server
   grpc_server.cc
+  log.cc
   metrics.cc
   metrics_http.cc
   model_registry.cc

@@ -1,7 +1,8 @@
 // File: call.h
 // Call: the reactor of one unary RPC. It records the cancellation flag the planner polls (through
 // StopCondition), and on Finish writes the request's metrics and its one structured log line
-// (method, session, status, microseconds). It deletes itself in OnDone, after gRPC is done with it,
+// (server/log.h: rpc, session, code, microseconds, and the message of an error; level warning for
+// errors). It deletes itself in OnDone, after gRPC is done with it,
 // so a worker may Finish it from any thread and must not touch it afterwards.
 #pragma once
 
@@ -9,19 +10,27 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "absl/status/status.h"
+#include "server/log.h"
 #include "server/metrics.h"
 #include "server/status_convert.h"
+#include "wire/limits.h"
 
 namespace vts::server {
 
 class Call final : public grpc::ServerUnaryReactor {
  public:
-  Call(const char* method, std::string session, ServiceMetrics& metrics, bool log)
-      : method_(method), session_(std::move(session)), metrics_(metrics), log_(log) {}
+  // Only a prefix of the client's session id is kept: an honest id is shorter, a megabyte one must
+  // not reach the log whole.
+  Call(const char* method, std::string_view session, ServiceMetrics& metrics, bool log)
+      : method_(method),
+        session_(session.substr(0, wire::kMaxNameBytes)),
+        metrics_(metrics),
+        log_(log) {}
 
   void OnCancel() override { cancelled_.store(true, std::memory_order_relaxed); }
   void OnDone() override { delete this; }
@@ -36,26 +45,23 @@ class Call final : public grpc::ServerUnaryReactor {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     metrics_.CountRequest(method_, wire.error_code(), seconds);
     if (log_) {
-      // One fprintf per line, so concurrent lines do not interleave.
-      std::fprintf(stderr,
-                   "{\"rpc\":\"%s\",\"session\":\"%s\",\"code\":\"%s\",\"us\":%lld%s%s%s}\n",
-                   method_, session_.c_str(), StatusCodeName(wire.error_code()),
-                   static_cast<long long>(seconds * 1e6), wire.ok() ? "" : ",\"message\":\"",
-                   wire.ok() ? "" : Escape(wire.error_message()).c_str(), wire.ok() ? "" : "\"");
+      const auto micros = static_cast<int64_t>(seconds * 1e6);
+      const char* code = StatusCodeName(wire.error_code());
+      if (wire.ok()) {
+        LogLine(LogLevel::kInfo,
+                {{"rpc", method_}, {"session", session_}, {"code", code}, {"us", micros}});
+      } else {
+        LogLine(LogLevel::kWarning, {{"rpc", method_},
+                                     {"session", session_},
+                                     {"code", code},
+                                     {"us", micros},
+                                     {"message", wire.error_message()}});
+      }
     }
     Finish(wire);
   }
 
  private:
-  static std::string Escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-      if (c == '"' || c == '\\') out.push_back('\\');
-      out.push_back(c == '\n' ? ' ' : c);
-    }
-    return out;
-  }
-
   const char* method_;
   std::string session_;
   ServiceMetrics& metrics_;

@@ -20,6 +20,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "server/grpc_server.h"
+#include "server/log.h"
 #include "server/metrics_http.h"
 #include "server/planning_service.h"
 
@@ -69,8 +70,8 @@ std::string HostOf(const std::string& address) {
   return colon == std::string::npos ? address : address.substr(0, colon);
 }
 
-void Log(const std::string& event, const std::string& detail) {
-  std::fprintf(stderr, "{\"event\":\"%s\",\"detail\":\"%s\"}\n", event.c_str(), detail.c_str());
+void Log(std::string_view event, std::string_view detail) {
+  vts::server::LogLine(vts::server::LogLevel::kInfo, {{"event", event}, {"detail", detail}});
 }
 
 sigset_t StopSignals() {
@@ -98,8 +99,8 @@ void WaitForSessionsToEnd(vts::server::PlanningService& service, const sigset_t&
       return;
     }
   }
-  Log("draining", absl::StrCat("session grace over; ", service.sessions().size(),
-                               " live sessions end now"));
+  Log("draining",
+      absl::StrCat("session grace over; ", service.sessions().size(), " live sessions end now"));
 }
 
 absl::Status Run() {
@@ -184,7 +185,8 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("Hosts VTS planning sessions over gRPC.");
   absl::ParseCommandLine(argc, argv);
   if (absl::Status st = Run(); !st.ok()) {
-    std::fprintf(stderr, "vts-server: %s\n", st.ToString().c_str());
+    vts::server::LogLine(vts::server::LogLevel::kError,
+                         {{"event", "exit"}, {"detail", st.ToString()}});
     return 1;
   }
   return 0;

@@ -13,6 +13,7 @@ target_compile_definitions(server_planning_service_limits_test
                            PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vts_add_test(server/proto_convert_test LIBS vts_server)
 vts_add_test(server/session_ops_test LIBS vts_server)
+vts_add_test(server/log_test LIBS vts_server)
 vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
 
 set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harness.py

@@ -236,9 +236,11 @@ def scenario_drain(args, workdir):
     if waited > 20:
         fail(f"the server took {waited:.1f} s to stop after its sessions closed (grace 30 s)")
     print(f"stopped {waited:.1f} s after SIGTERM; the load's sessions were served throughout")
-    if '"event":"draining"' not in log or '"event":"stopped"' not in log:
-        fail("server log lacks the draining/stopped events")
-    if '"rpc":"ObserveAndPlan"' not in log:
+    records = log_records(log)  # every line one JSON object with a timestamp and a level
+    events = {r.get("event") for r in records}
+    if not {"listening", "serving", "draining", "stopped"} <= events:
+        fail(f"server log lacks startup/draining/stopped events: {sorted(map(str, events))}")
+    if not any(r.get("rpc") == "ObserveAndPlan" and r.get("code") == "OK" for r in records):
         fail("server log lacks per-request lines")
 
 
@@ -292,10 +294,64 @@ def scenario_metrics_port(args, workdir):
     server.stop()
 
 
+def log_records(log_text):
+    """Every line of a server log as JSON; fails on a line that is not one object with ts/level."""
+    records = []
+    for line in log_text.splitlines():
+        try:
+            record = json.loads(line)
+        except ValueError:
+            fail(f"server log line is not JSON: {line[:200]!r}")
+        if not isinstance(record, dict) or "ts" not in record or "level" not in record:
+            fail(f"server log line lacks ts/level: {line[:200]!r}")
+        records.append(record)
+    return records
+
+
+def planner_stubs(args, workdir):
+    """planner_pb2, planner_pb2_grpc generated from --proto_dir with Debian's protoc."""
+    out = os.path.join(workdir, "stubs")
+    os.makedirs(out, exist_ok=True)
+    run(["protoc", f"--proto_path={args.proto_dir}", f"--python_out={out}", f"--grpc_out={out}",
+         "--plugin=protoc-gen-grpc=" + shutil.which("grpc_python_plugin"), "vts/v1/planner.proto"])
+    sys.path.insert(0, out)
+    from vts.v1 import planner_pb2, planner_pb2_grpc
+    return planner_pb2, planner_pb2_grpc
+
+
+def scenario_hostile(args, workdir):
+    """Client strings that try to forge log lines or bloat replies and logs."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    server = Server(args, workdir)
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    forged = 'x"}\n{"rpc":"forged","level":"info","ts":"0"}\n{"a":"'
+    for session_id in [forged, "s" * (1 << 20)]:
+        try:
+            stub.Observe(planner_pb2.ObserveRequest(session_id=session_id), timeout=10)
+            fail("an unknown session was accepted")
+        except grpc.RpcError as e:
+            if e.code() not in (grpc.StatusCode.NOT_FOUND, grpc.StatusCode.INVALID_ARGUMENT):
+                fail(f"unknown session id: expected NOT_FOUND or INVALID_ARGUMENT, got {e.code()}")
+            if len(e.details()) > 300:
+                fail(f"the error quotes {len(e.details())} characters of the client's id")
+    log = server.stop()
+    records = log_records(log)
+    if any(r.get("rpc") == "forged" for r in records):
+        fail("a session id forged a log line")
+    observes = [r for r in records if r.get("rpc") == "Observe"]
+    if len(observes) != 2:
+        fail(f"expected two Observe log lines, got {len(observes)}")
+    longest = max(len(line) for line in log.splitlines())
+    if longest > 2000:
+        fail(f"a log line of {longest} characters: the client's id reached the log whole")
+    print("hostile ids: escaped, short replies and log lines; longest line", longest)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
-                                             "metrics_port"])
+                                             "metrics_port", "hostile"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
