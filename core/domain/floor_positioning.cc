@@ -22,9 +22,6 @@ FloorPositioning::FloorPositioning(FloorTask task) : task_(std::move(task)) {
   spec_.max_steps = 200;
   spec_.state_lower = Eigen::Vector2f(0.0f, 0.0f);
   spec_.state_upper = Eigen::Vector2f(kWidth, kHeight);
-  for (int a = 0; a < 8; ++a) {
-    actions_[a] = {kStep * kCompass[a][0], kStep * kCompass[a][1]};
-  }
 }
 
 void FloorPositioning::SampleInitialStates(Rng& rng, int n, StateMatrix& out) const {
@@ -37,55 +34,66 @@ void FloorPositioning::SampleInitialStates(Rng& rng, int n, StateMatrix& out) co
 }
 
 Eigen::VectorXf FloorPositioning::ActionVector(int action) const {
-  return Eigen::Vector2f(actions_[action][0], actions_[action][1]);
+  return Eigen::Vector2f(static_cast<float>(kStep * kCompass[action][0]),
+                         static_cast<float>(kStep * kCompass[action][1]));
 }
 
 bool FloorPositioning::InWallBand(float y) {
   return y <= 0.1f || (y >= 0.4f && y <= 0.6f) || y >= 0.9f;
 }
 
-bool FloorPositioning::Collides(float x, float y, float nx, float ny) {
-  if (nx < 0.0f || nx > kWidth || ny < 0.0f || ny > kHeight) return true;
-  if ((y < kMiddleWall) != (ny < kMiddleWall)) return true;
+namespace {
+
+// The reference's crossing rule: from on or before the wall to strictly beyond it, either way.
+bool Crosses(double from, double to, double wall) {
+  return (from <= wall && to > wall) || (from >= wall && to < wall);
+}
+
+bool InBand(const FloorPositioning::ShortWall& w, double y) { return w.y_lo < y && y < w.y_hi; }
+
+}  // namespace
+
+bool FloorPositioning::Collides(double x, double y, double nx, double ny) {
+  if (nx < 0.0 || nx > kWidth || ny < 0.0 || ny > kHeight) return true;
+  if (Crosses(y, ny, kMiddleWall)) return true;
   for (const ShortWall& w : kShortWalls) {
-    const bool crosses = (x < w.x) != (nx < w.x);
-    const bool in_band = (y > w.y_lo && y < w.y_hi) || (ny > w.y_lo && ny < w.y_hi);
-    if (crosses && in_band) return true;
+    if (Crosses(x, nx, w.x) && (InBand(w, y) || InBand(w, ny))) return true;
   }
   return false;
 }
 
-std::array<float, 4> FloorPositioning::WallDistances(float x, float y) {
-  float left = x, right = kWidth - x;
+std::array<float, 4> FloorPositioning::WallDistances(double x, double y) {
+  double left = x, right = kWidth - x;
   for (const ShortWall& w : kShortWalls) {
-    if (y > w.y_lo && y < w.y_hi) {
-      if (w.x <= x) left = std::min(left, x - w.x);
-      if (w.x >= x) right = std::min(right, w.x - x);
-    }
+    if (!InBand(w, y)) continue;
+    if (w.x < x) left = std::min(left, x - w.x);
+    if (x < w.x) right = std::min(right, w.x - x);
   }
-  const bool upper = IsUpperFloor(y);
-  const float down = upper ? y - kMiddleWall : y;
-  const float up = upper ? kHeight - y : kMiddleWall - y;
-  return {left, down, right, up};
+  // The middle wall spans the open interval between the side walls.
+  const bool under_middle_wall = 0.0 < x && x < kWidth;
+  const double down = under_middle_wall && y > kMiddleWall ? y - kMiddleWall : y;
+  const double up = under_middle_wall && y < kMiddleWall ? kMiddleWall - y : kHeight - y;
+  return {static_cast<float>(left), static_cast<float>(down), static_cast<float>(right),
+          static_cast<float>(up)};
 }
 
 FloorPositioning::Move FloorPositioning::Apply(float x, float y, int action) const {
-  const float nx = x + actions_[action][0];
-  const float ny = y + actions_[action][1];
+  const double nx = x + kStep * kCompass[action][0];
+  const double ny = y + kStep * kCompass[action][1];
   Move m{x, y, 0.0, false, false};
   for (const Disc& trap : traps_) {
     if (!InDisc(trap, x, y) && InDisc(trap, nx, ny)) m.reward -= 100.0;
   }
-  if (InDisc(GoalFor(y), nx, ny)) {
-    m.x = nx;
-    m.y = ny;
+  const bool goal = InDisc(GoalFor(y), nx, ny);
+  if (goal) {
     m.goal = true;
     m.reward += 100.0;
-  } else if (Collides(x, y, nx, ny)) {
+  }
+  if (!goal && Collides(x, y, nx, ny)) {
     m.blocked = true;
   } else {
-    m.x = nx;
-    m.y = ny;
+    m.x = static_cast<float>(nx);
+    m.y = static_cast<float>(ny);
   }
   return m;
 }

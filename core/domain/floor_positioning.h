@@ -4,6 +4,12 @@
 // find out which floor it is on and walk to that floor's goal, avoiding that floor's trap.
 // State (x, y); 8 compass actions of 0.05; observation = distances to the nearest wall left, down,
 // right and up plus N(0, 0.01²) noise. Geometry and rules: docs/method.md §2.
+//
+// The geometry follows the reference environment exactly, boundaries included: a move is proposed
+// and judged in double (the reference's arithmetic; 0.4f and x + 0.05f fall on the other side of a
+// band edge or wall than 0.4 and x + 0.05 for some states) and the state is stored as float once
+// judged. Walls are closed sets that a move may touch but not cross, and a point lying on a wall
+// cannot leave it across that wall.
 #pragma once
 
 #include <array>
@@ -14,7 +20,7 @@
 namespace vts::domain {
 
 struct Disc {
-  float x = 0, y = 0, radius = 0.1f;
+  double x = 0, y = 0, radius = 0.1;
 };
 
 // Task overrides given at Reset: they change what the planner is rewarded for, not the dynamics or
@@ -22,7 +28,7 @@ struct Disc {
 struct FloorTask {
   std::vector<Disc> extra_traps;  // additional -100 regions, on either floor
   // [lower floor, upper floor]; the defaults are the paper's.
-  std::array<Disc, 2> goals{Disc{2.0f, 0.25f, 0.1f}, Disc{0.0f, 0.75f, 0.1f}};
+  std::array<Disc, 2> goals{Disc{2.0, 0.25, 0.1}, Disc{0.0, 0.75, 0.1}};
 };
 
 class FloorPositioning final : public Domain {
@@ -30,15 +36,16 @@ class FloorPositioning final : public Domain {
   static constexpr float kWidth = 2.0f;
   static constexpr float kHeight = 1.0f;
   static constexpr float kMiddleWall = 0.5f;
-  static constexpr float kStep = 0.05f;
+  static constexpr double kStep = 0.05;
   static constexpr float kSensorNoise = 0.01f;
-  static constexpr float kRadius = 0.1f;
+  static constexpr double kRadius = 0.1;
 
+  // A vertical segment at x from y_lo to y_hi; it blocks and is seen only strictly inside its band.
   struct ShortWall {
-    float x, y_lo, y_hi;
+    double x, y_lo, y_hi;
   };
   static constexpr std::array<ShortWall, 4> kShortWalls{{
-      {0.4f, 0.0f, 0.1f}, {0.4f, 0.4f, 0.5f}, {1.2f, 0.5f, 0.6f}, {1.2f, 0.9f, 1.0f}}};
+      {0.4, 0.0, 0.1}, {0.4, 0.4, 0.5}, {1.2, 0.5, 0.6}, {1.2, 0.9, 1.0}}};
 
   explicit FloorPositioning(FloorTask task = {});
 
@@ -54,20 +61,25 @@ class FloorPositioning final : public Domain {
   absl::Status ValidateObservation(const Observation& observation) const override;
   int GreedyAction(const ParticleSet& belief) const override;
 
-  // Noise-free wall distances [left, down, right, up] from (x, y).
-  static std::array<float, 4> WallDistances(float x, float y);
+  // Noise-free wall distances [left, down, right, up] from (x, y). A short wall counts only
+  // strictly inside its band and strictly to one side (a point on it sees past it); the middle
+  // wall counts only strictly between the side walls and strictly above or below it (a point on
+  // y = 0.5 sees the floor and the ceiling).
+  static std::array<float, 4> WallDistances(double x, double y);
   // True on the 0.1-high bands next to a wall, the only places where the floors differ.
   static bool InWallBand(float y);
   static bool IsUpperFloor(float y) { return y >= kMiddleWall; }
-  // True when the straight move (x, y) → (nx, ny) is blocked by the box or a wall.
-  static bool Collides(float x, float y, float nx, float ny);
+  // True when the straight move (x, y) → (nx, ny) is blocked: it leaves the box, or it crosses
+  // y = 0.5 or a short wall's x (with y or ny strictly inside that wall's band), where "crosses"
+  // includes leaving a point on the wall but not arriving on it.
+  static bool Collides(double x, double y, double nx, double ny);
 
   const Disc& GoalFor(float y) const { return task_.goals[IsUpperFloor(y) ? 1 : 0]; }
   const std::vector<Disc>& traps() const { return traps_; }
 
  private:
   struct Move {
-    float x, y;
+    float x, y;  // the state after the move (unchanged when blocked)
     double reward;  // environment reward: +100 goal, -100 trap entry, else 0
     bool goal, blocked;
   };
@@ -76,13 +88,12 @@ class FloorPositioning final : public Domain {
   FloorTask task_;
   std::vector<Disc> traps_;  // default traps followed by task_.extra_traps
   DomainSpec spec_;
-  std::array<std::array<float, 2>, 8> actions_;
 };
 
-// Inside a disc by the reference's rule: squared distance + 1e-6 below radius².
-inline bool InDisc(const Disc& d, float x, float y) {
-  const float dx = x - d.x, dy = y - d.y;
-  return dx * dx + dy * dy + 1e-6f < d.radius * d.radius;
+// Inside a disc by the reference's rule, in double: squared distance + 1e-6 below radius².
+inline bool InDisc(const Disc& d, double x, double y) {
+  const double dx = x - d.x, dy = y - d.y;
+  return dx * dx + dy * dy + 1e-6 < d.radius * d.radius;
 }
 
 }  // namespace vts::domain

@@ -63,6 +63,95 @@ TEST(FloorPositioningTest, CollisionsWithBoxMiddleWallAndShortWalls) {
   EXPECT_TRUE(FloorPositioning::Collides(0.38f, 0.38f, 0.43f, 0.43f));
 }
 
+// The boundary cases below are where the reference environment's rules (closed walls judged in
+// double) differ from a half-open or float reading of the same geometry.
+
+TEST(FloorPositioningBoundaryTest, MiddleWallMayBeReachedButNotLeftVertically) {
+  // Arriving exactly on y = 0.5 from either side is allowed: the move does not cross it.
+  EXPECT_FALSE(FloorPositioning::Collides(1.0, 0.45, 1.0, 0.5));
+  EXPECT_FALSE(FloorPositioning::Collides(1.0, 0.55, 1.0, 0.5));
+  // From a point on the wall every move off it crosses it, upwards and downwards alike.
+  EXPECT_TRUE(FloorPositioning::Collides(1.0, 0.5, 1.0, 0.55));
+  EXPECT_TRUE(FloorPositioning::Collides(1.0, 0.5, 1.0, 0.45));
+  EXPECT_TRUE(FloorPositioning::Collides(1.0, 0.5, 1.05, 0.55));
+  EXPECT_FALSE(FloorPositioning::Collides(1.0, 0.5, 1.05, 0.5));
+
+  FloorPositioning floor;
+  Eigen::RowVectorXf on_wall = State(1.0f, 0.5f);
+  EXPECT_TRUE(floor.Step(on_wall, kNorth).blocked);
+  EXPECT_TRUE(floor.Step(on_wall, kSouth).blocked);
+  EXPECT_FALSE(floor.Step(on_wall, kEast).blocked);
+  EXPECT_FLOAT_EQ(on_wall[0], 1.05f);
+  EXPECT_EQ(on_wall[1], 0.5f);
+}
+
+TEST(FloorPositioningBoundaryTest, ShortWallMayBeReachedButNotLeftAcross) {
+  // Wall x = 0.4 over y in (0, 0.1), at y = 0.05 (inside the band).
+  EXPECT_FALSE(FloorPositioning::Collides(0.35, 0.05, 0.4, 0.05));  // arrives on it
+  EXPECT_TRUE(FloorPositioning::Collides(0.4, 0.05, 0.45, 0.05));   // leaves it eastwards
+  EXPECT_TRUE(FloorPositioning::Collides(0.4, 0.05, 0.35, 0.05));   // leaves it westwards
+  EXPECT_FALSE(FloorPositioning::Collides(0.4, 0.05, 0.4, 0.1));    // moves along it
+  // The band is open: on its edges y = 0 and y = 0.1 the wall does not block.
+  EXPECT_FALSE(FloorPositioning::Collides(0.38, 0.1, 0.43, 0.1));
+  EXPECT_FALSE(FloorPositioning::Collides(0.38, 0.0, 0.43, 0.0));
+  // Either end of the move inside the band blocks the crossing.
+  EXPECT_TRUE(FloorPositioning::Collides(0.38, 0.12, 0.43, 0.07));
+  EXPECT_TRUE(FloorPositioning::Collides(0.38, 0.07, 0.43, 0.12));
+  // Wall x = 1.2 over y in (0.5, 0.6): y = 0.5 itself is outside the band.
+  EXPECT_FALSE(FloorPositioning::Collides(1.18, 0.5, 1.23, 0.5));
+  EXPECT_TRUE(FloorPositioning::Collides(1.2, 0.55, 1.25, 0.55));
+}
+
+TEST(FloorPositioningBoundaryTest, BandEdgesAreJudgedInDouble) {
+  FloorPositioning floor;
+  // 0.4f is 0.4000000059604645 > 0.4, so y = 0.4f lies strictly inside the band (0.4, 0.5) of the
+  // wall at x = 0.4 (a float comparison with 0.4f would say it is on the edge, outside).
+  Eigen::RowVectorXf s = State(0.38f, 0.4f);
+  EXPECT_TRUE(floor.Step(s, kEast).blocked);
+  EXPECT_NEAR(FloorPositioning::WallDistances(0.7f, 0.4f)[0], 0.7f - 0.4, 1e-7);
+  // Moving south from 0.05f (0.0500000007450581) proposes 0.05f - 0.05 = 7.45e-10 > 0, not 0: the
+  // agent stays strictly inside the lowest band, where the wall at x = 0.4 is seen.
+  Eigen::RowVectorXf low = State(0.43f, 0.05f);
+  EXPECT_FALSE(floor.Step(low, kSouth).blocked);
+  EXPECT_NEAR(low[1], 7.4505806e-10, 1e-15);
+  EXPECT_NEAR(FloorPositioning::WallDistances(low[0], low[1])[0], 0.43f - 0.4, 1e-7);
+}
+
+TEST(FloorPositioningBoundaryTest, RadarIgnoresAShortWallItStandsOn) {
+  // On the wall x = 0.4 inside its band: the wall is neither to the left nor to the right.
+  const auto on = FloorPositioning::WallDistances(0.4, 0.05);
+  EXPECT_DOUBLE_EQ(on[0], 0.4f);  // the box side
+  EXPECT_DOUBLE_EQ(on[2], 1.6f);
+  // A hair to the right, the wall is to the left.
+  EXPECT_NEAR(FloorPositioning::WallDistances(0.4 + 1e-6, 0.05)[0], 1e-6, 1e-9);
+  // On a band edge (y = 0.1) the wall is not seen at all.
+  EXPECT_FLOAT_EQ(FloorPositioning::WallDistances(0.7, 0.1)[0], 0.7f);
+}
+
+TEST(FloorPositioningBoundaryTest, RadarSeesTheMiddleWallOnlyStrictlyAboveOrBelowAndInside) {
+  // On y = 0.5 the middle wall is neither below nor above: the floor and the ceiling are.
+  const auto on = FloorPositioning::WallDistances(1.0, 0.5);
+  EXPECT_FLOAT_EQ(on[1], 0.5f);
+  EXPECT_FLOAT_EQ(on[3], 0.5f);
+  // On the side walls x = 0 and x = 2 the middle wall (open interval 0 < x < 2) is not seen.
+  const auto left_side = FloorPositioning::WallDistances(0.0, 0.25);
+  EXPECT_FLOAT_EQ(left_side[1], 0.25f);
+  EXPECT_FLOAT_EQ(left_side[3], 0.75f);
+  const auto right_side = FloorPositioning::WallDistances(2.0, 0.75);
+  EXPECT_FLOAT_EQ(right_side[1], 0.75f);
+  EXPECT_FLOAT_EQ(right_side[3], 0.25f);
+  // Just inside, it is.
+  EXPECT_FLOAT_EQ(FloorPositioning::WallDistances(0.01, 0.25)[3], 0.25f);
+  EXPECT_FLOAT_EQ(FloorPositioning::WallDistances(1.99, 0.75)[1], 0.25f);
+}
+
+TEST(FloorPositioningBoundaryTest, DiscRadiusIsTheReferenceTenthInDouble) {
+  // d² + 1e-6 = 0.0100000001: outside radius 0.1 (0.01), though inside 0.1f (0.0100000003).
+  const double d = std::sqrt(0.01 - 1e-6 + 1e-10);
+  EXPECT_FALSE(InDisc(FloorTask{}.goals[0], 2.0 - d, 0.25));
+  EXPECT_TRUE(InDisc(FloorTask{}.goals[0], 2.0 - d + 1e-7, 0.25));
+}
+
 TEST(FloorPositioningTest, BlockedMoveStaysPutAndCostsShaping) {
   FloorPositioning floor;
   StateMatrix in(1, 2), out;
