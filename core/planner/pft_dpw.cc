@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/belief/particle_belief.h"
+#include "core/planner/child_selection.h"
 
 namespace vts::planner {
 PftDpwPlanner::PftDpwPlanner(const domain::Domain& domain, const models::ObservationModel& model,
@@ -81,9 +82,8 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, PlannerWorkspace& ws) c
   SearchTree& tree = ws.tree;
   const int num_actions = domain_.spec().num_actions;
   const int children = tree.belief_num_actions[b];
-  const double limit =
-      options_.action_widening_k * std::pow(tree.belief_visits[b], options_.action_widening_alpha);
-  if (children < num_actions && children <= limit) {
+  if (children < num_actions && MayWiden(children, tree.belief_visits[b], options_.action_widening_k,
+                                         options_.action_widening_alpha)) {
     // Uniform among the actions not yet tried here (no duplicate siblings).
     const uint32_t untried = ~tree.belief_tried_mask[b] & ((num_actions == 32) ? ~0u : ((1u << num_actions) - 1));
     int k = rng.UniformInt(std::popcount(untried));
@@ -91,15 +91,12 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, PlannerWorkspace& ws) c
     while (k-- > 0) bits &= bits - 1;
     return tree.AddAction(b, std::countr_zero(bits));
   }
-  const double log_n = std::log(std::max(1, tree.belief_visits[b]));
   int32_t best = SearchTree::kNone;
   double best_ucb = -std::numeric_limits<double>::infinity();
   for (int32_t a = tree.belief_first_action[b]; a != SearchTree::kNone;
        a = tree.action_next_sibling[a]) {
-    const int visits = tree.action_visits[a];
-    const double ucb = visits == 0 ? std::numeric_limits<double>::infinity()
-                                   : tree.action_q[a] + options_.exploration *
-                                                            std::sqrt(log_n / visits);
+    const double ucb = UcbScore(tree.action_q[a], tree.action_visits[a], tree.belief_visits[b],
+                                options_.exploration);
     if (ucb > best_ucb) {
       best_ucb = ucb;
       best = a;
@@ -114,9 +111,8 @@ double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace&
   const int32_t a = SelectAction(b, rng, ws);
   const double gamma = options_.discount;
   double total;
-  const double obs_limit = options_.observation_widening_k *
-                           std::pow(tree.action_visits[a], options_.observation_widening_alpha);
-  if (tree.action_num_beliefs[a] <= obs_limit) {
+  if (MayWiden(tree.action_num_beliefs[a], tree.action_visits[a], options_.observation_widening_k,
+               options_.observation_widening_alpha)) {
     const int32_t child = ExpandBelief(b, a, rng, ws);
     total = tree.belief_reward[child];
     if (!tree.belief_terminal[child]) {

@@ -4,6 +4,9 @@
 // state is x = 2, so "right" wins at once. Used where a test needs answers known by hand.
 #pragma once
 
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
 #include "core/domain/domain.h"
 #include "core/models/observation_model.h"
 
@@ -20,6 +23,16 @@ inline domain::DomainSpec LineSpec(const char* name) {
   spec.state_lower = Eigen::VectorXf::Constant(1, -10);
   spec.state_upper = Eigen::VectorXf::Constant(1, 10);
   return spec;
+}
+
+// A line domain's observation: x, one finite value.
+inline absl::Status ValidateLineObservation(const Observation& o) {
+  if (o.is_image() || o.values.size() != 1 || !std::isfinite(o.values[0])) {
+    return absl::InvalidArgumentError(absl::StrCat("a line observation is one finite value; got ",
+                                                   o.values.size(), " values",
+                                                   o.is_image() ? " and an image" : ""));
+  }
+  return absl::OkStatus();
 }
 
 class Corridor final : public domain::Domain {
@@ -48,7 +61,9 @@ class Corridor final : public domain::Domain {
   Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
   double RolloutValue(const ParticleSet&, Rng&) const override { return 0.0; }
   bool IsTerminal(StateRow s) const override { return s[0] >= 3.0f; }
-  absl::Status ValidateObservation(const Observation&) const override { return absl::OkStatus(); }
+  absl::Status ValidateObservation(const Observation& o) const override {
+    return ValidateLineObservation(o);
+  }
   int GreedyAction(const ParticleSet&) const override { return 0; }
 
  private:
@@ -60,6 +75,7 @@ class CorridorModel final : public models::ObservationModel {
  public:
   const models::ObservationModelSpecs& specs() const override { return specs_; }
   absl::StatusOr<Features> Encode(const Observation& o) const override {
+    if (absl::Status s = ValidateLineObservation(o); !s.ok()) return s;
     return Eigen::VectorXf::Constant(1, o.values[0]);
   }
   void Density(const Features& f, const StateMatrix& s, Eigen::VectorXf& out) const override {
