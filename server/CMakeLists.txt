@@ -5,7 +5,8 @@ find_package(prometheus-cpp REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 
-add_library(vts_service_convert proto_convert.cc)
+add_library(vts_service_convert proto_convert.cc ${PROJECT_SOURCE_DIR}/wire/client_text.cc
+                                ${PROJECT_SOURCE_DIR}/wire/image_header.cc)
 target_link_libraries(vts_service_convert
   PUBLIC vts_core vts_proto opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE vts_warnings)

@@ -12,6 +12,7 @@
 #include "core/models/model_loader.h"
 #include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
+#include "wire/client_text.h"
 
 namespace vts::server {
 
@@ -70,7 +71,8 @@ absl::StatusOr<const ModelEntry*> ModelRegistry::Find(const std::string& name) c
     std::vector<std::string> names;
     for (const auto& [n, e] : entries_) names.push_back(n);
     return absl::InvalidArgumentError(
-        absl::StrCat("model: '", name, "' is not loaded; available: ", absl::StrJoin(names, ", ")));
+        absl::StrCat("model: ", wire::QuoteClientText(name),
+                     " is not loaded; available: ", absl::StrJoin(names, ", ")));
   }
   return &it->second;
 }

@@ -10,6 +10,7 @@
 #include "server/call.h"
 #include "server/proto_convert.h"
 #include "server/session_ops.h"
+#include "wire/client_text.h"
 
 namespace vts::server {
 
@@ -46,6 +47,7 @@ absl::Status PlanningService::CheckReady() const {
 absl::StatusOr<std::shared_ptr<Session>> PlanningService::Lookup(const std::string& id) {
   if (absl::Status st = CheckReady(); !st.ok()) return st;
   if (id.empty()) return absl::InvalidArgumentError("session_id: is empty");
+  if (absl::Status st = wire::CheckNameLength("session_id", id); !st.ok()) return st;
   return store_.Get(id);
 }
 
@@ -69,6 +71,8 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
                                                  v1::ResetResponse* resp) {
   Call* call = new Call("Reset", req->session_id(), metrics_, options_.log_requests);
   absl::Status st = CheckReady();
+  if (st.ok()) st = wire::CheckNameLength("model", req->model());
+  if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
   absl::StatusOr<const ModelEntry*> entry = absl::UnknownError("");
   absl::StatusOr<agent::AgentOptions> options = absl::UnknownError("");
   absl::StatusOr<domain::TaskOverrides> task = absl::UnknownError("");
@@ -207,6 +211,7 @@ grpc::ServerUnaryReactor* PlanningService::CloseSession(grpc::CallbackServerCont
   Call* call = new Call("CloseSession", req->session_id(), metrics_, options_.log_requests);
   absl::Status st = CheckReady();
   // Closing only unlinks the session; a call in flight keeps its shared_ptr and completes.
+  if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
   if (st.ok()) st = store_.Close(req->session_id());
   call->Done(st);
   return call;

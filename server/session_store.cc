@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "wire/client_text.h"
 
 namespace vts::server {
 
@@ -67,7 +68,8 @@ absl::StatusOr<std::shared_ptr<Session>> SessionStore::Get(const std::string& id
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = sessions_.find(id);
   if (it == sessions_.end()) {
-    return absl::NotFoundError(absl::StrCat("session '", id, "' does not exist or has expired"));
+    return absl::NotFoundError(
+        absl::StrCat("session ", wire::QuoteClientText(id), " does not exist or has expired"));
   }
   it->second->Touch();
   return it->second;
@@ -78,7 +80,8 @@ absl::Status SessionStore::Close(const std::string& id) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (sessions_.erase(id) == 0) {
-      return absl::NotFoundError(absl::StrCat("session '", id, "' does not exist or has expired"));
+      return absl::NotFoundError(
+          absl::StrCat("session ", wire::QuoteClientText(id), " does not exist or has expired"));
     }
     size = static_cast<int>(sessions_.size());
   }

@@ -14,6 +14,8 @@ target_compile_definitions(server_planning_service_limits_test
 vts_add_test(server/proto_convert_test LIBS vts_server)
 vts_add_test(server/session_ops_test LIBS vts_server)
 vts_add_test(server/log_test LIBS vts_server)
+vts_add_test(wire/image_header_test LIBS vts_server)
+vts_add_test(wire/client_text_test LIBS vts_server)
 vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
 
 set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harness.py
@@ -23,6 +25,8 @@ set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harn
 add_test(NAME service_sigterm_drain COMMAND ${VTS_HARNESS} drain
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
 add_test(NAME service_metrics_port_bad_requests COMMAND ${VTS_HARNESS} metrics_port)
+add_test(NAME service_hostile_client_strings COMMAND ${VTS_HARNESS} hostile
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
@@ -36,7 +40,7 @@ add_test(NAME service_node_client COMMAND ${VTS_HARNESS} node
 set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
-set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests
+set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
