@@ -7,11 +7,12 @@
 # Clients reach the fleet at localhost:50051 (the proxy); docs/scaling.md sizes it.
 
 x-replica: &replica
-  # Each replica names the build (a cache hit after the first) so none tries to pull vts:latest.
+  # Each replica names the build (a cache hit after the first) so none tries to pull vts:local.
   build:
     context: ..
     dockerfile: deploy/Dockerfile
-  image: vts:latest
+    target: runtime
+  image: vts:local
   # The sessions live in Redis, so a drain need not keep serving them here (--drain_sessions_s 0):
   # the other replicas do. --max_sessions is the cap of the whole fleet.
   command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--metrics_port", "9464",
@@ -20,11 +21,21 @@ x-replica: &replica
   depends_on:
     redis:
       condition: service_healthy
+  # The bundles come from the repository's models/ (read-only): a new version there is the
+  # deployment's, not the image's.
+  volumes:
+    - ../models:/opt/vts/models:ro
   stop_signal: SIGTERM
   stop_grace_period: 15s
   restart: unless-stopped
+  # Two planning workers each: a replica that outgrows its share is throttled, not the host.
+  deploy:
+    resources:
+      limits:
+        cpus: "2"
+        memory: 1g
   healthcheck:
-    test: ["CMD", "/opt/vts/build/bin/vts-health", "--server", "127.0.0.1:50051"]
+    test: ["CMD", "/usr/local/bin/vts-health", "--server", "127.0.0.1:50051"]
     interval: 10s
     timeout: 5s
     retries: 3
@@ -45,6 +56,11 @@ services:
       timeout: 3s
       retries: 5
     restart: unless-stopped
+    deploy:
+      resources:
+        limits:
+          cpus: "1"
+          memory: 512m
 
   replica1:
     <<: *replica
@@ -71,24 +87,39 @@ services:
       - "50051:50051"
       - "8404:8404"
     depends_on:
-      - replica1
-      - replica2
-      - replica3
+      replica1:
+        condition: service_healthy
+      replica2:
+        condition: service_healthy
+      replica3:
+        condition: service_healthy
     restart: unless-stopped
+    deploy:
+      resources:
+        limits:
+          cpus: "1"
+          memory: 256m
 
   client:
-    image: vts:latest
+    image: vts:local
+    # The proxy has no probe of its own; vts-health below waits for it to route.
     depends_on:
-      - proxy
+      proxy:
+        condition: service_started
     entrypoint: ["/bin/sh", "-c"]
     command:
       - >-
-        /opt/vts/build/bin/vts-health --server proxy:50051 --wait_s 120 &&
-        /opt/vts/build/bin/vts-client --server proxy:50051 --domain floor --model floor/oracle
+        vts-health --server proxy:50051 --wait_s 120 &&
+        vts-client --server proxy:50051 --domain floor --model floor/oracle
         --episodes 100 --concurrency 8 --seed 1 --json /results/client.json
     volumes:
       - results:/results
     restart: "no"
+    deploy:
+      resources:
+        limits:
+          cpus: "1"
+          memory: 256m
 
   prometheus:
     image: prom/prometheus:v2.45.0
@@ -96,11 +127,13 @@ services:
       - ./prometheus.yml:/etc/prometheus/prometheus.yml:ro
     ports:
       - "9090:9090"
-    depends_on:
-      - replica1
-      - replica2
-      - replica3
-      - proxy
+    # No depends_on: a replica that is down or still warming is what the on-call needs to see.
+    restart: unless-stopped
+    deploy:
+      resources:
+        limits:
+          cpus: "1"
+          memory: 1g
 
 volumes:
   redis-data: {}

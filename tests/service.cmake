@@ -49,4 +49,16 @@ find_program(VTS_DOCKER_COMPOSE docker-compose)
 if(VTS_DOCKER_COMPOSE)
   add_test(NAME deploy_compose_config
            COMMAND ${VTS_DOCKER_COMPOSE} -f ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml config -q)
+  add_test(NAME deploy_compose_policy
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_policy_test.py
+                   --compose_bin ${VTS_DOCKER_COMPOSE}
+                   --compose_file ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml)
 endif()
+# deploy/Dockerfile's apt-get lists resolve on this Debian release, and its runtime stage installs
+# the package of every library these binaries load.
+add_test(NAME deploy_runtime_packages
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/runtime_packages_test.py
+                 --dockerfile ${PROJECT_SOURCE_DIR}/deploy/Dockerfile
+                 $<TARGET_FILE:vts-server> $<TARGET_FILE:vts-health> $<TARGET_FILE:vts-client>
+                 $<TARGET_FILE:vts-loadgen>)
+set_tests_properties(deploy_runtime_packages PROPERTIES SKIP_RETURN_CODE 77)
