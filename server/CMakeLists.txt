@@ -12,6 +12,7 @@ target_link_libraries(vts_service_convert
   PRIVATE vts_warnings)
 
 add_library(vts_server
+  command_line.cc
   grpc_server.cc
   log.cc
   metrics.cc
@@ -30,4 +31,4 @@ target_link_libraries(vts_server
 
 add_executable(vts-server main.cc)
 target_link_libraries(vts-server PRIVATE vts_server vts_warnings
-  absl::flags absl::flags_parse absl::flags_reflection)
+  absl::flags absl::flags_parse)

@@ -12,13 +12,13 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
-#include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "server/command_line.h"
 #include "server/grpc_server.h"
 #include "server/log.h"
 #include "server/metrics_http.h"
@@ -26,8 +26,6 @@
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "host:port to serve gRPC on (port 0: any)");
 ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<version>/)");
-ABSL_FLAG(std::string, config, "",
-          "JSON object of flag values (e.g. {\"workers\": 4}); applied after the command line");
 ABSL_FLAG(int, metrics_port, 0, "Prometheus metrics HTTP port on the --listen host (0: off)");
 ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
@@ -43,27 +41,6 @@ ABSL_FLAG(bool, log_requests, true, "one JSON line per request on stderr");
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
 
 namespace {
-
-absl::Status ApplyConfigFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("--config: cannot read '", path, "'"));
-  const nlohmann::json config = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (!config.is_object()) {
-    return absl::InvalidArgumentError(absl::StrCat("--config: '", path, "' is not a JSON object"));
-  }
-  for (const auto& [key, value] : config.items()) {
-    absl::CommandLineFlag* flag = absl::FindCommandLineFlag(key);
-    if (flag == nullptr || key == "config") {
-      return absl::InvalidArgumentError(absl::StrCat("--config: unknown key '", key, "'"));
-    }
-    std::string text = value.is_string() ? value.get<std::string>() : value.dump();
-    std::string error;
-    if (!flag->ParseFrom(text, &error)) {
-      return absl::InvalidArgumentError(absl::StrCat("--config: ", key, ": ", error));
-    }
-  }
-  return absl::OkStatus();
-}
 
 std::string HostOf(const std::string& address) {
   const size_t colon = address.rfind(':');
@@ -106,9 +83,6 @@ void WaitForSessionsToEnd(vts::server::PlanningService& service, const sigset_t&
 absl::Status Run() {
   const sigset_t stop_signals = StopSignals();
   using namespace vts::server;
-  if (!absl::GetFlag(FLAGS_config).empty()) {
-    if (absl::Status st = ApplyConfigFile(absl::GetFlag(FLAGS_config)); !st.ok()) return st;
-  }
 
   ServiceOptions options;
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
@@ -182,8 +156,11 @@ int main(int argc, char** argv) {
   // only the sigwait in Run() receives SIGTERM.
   const sigset_t stop_signals = StopSignals();
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  absl::SetProgramUsageMessage("Hosts VTS planning sessions over gRPC.");
-  absl::ParseCommandLine(argc, argv);
+  absl::SetProgramUsageMessage(
+      "Hosts VTS planning sessions over gRPC. --flagfile=FILE reads flags from FILE (one "
+      "--name=value a line); flags on the command line override it wherever --flagfile stands.");
+  std::vector<char*> args = vts::server::FlagfilesFirst(argc, argv);
+  absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
   if (absl::Status st = Run(); !st.ok()) {
     vts::server::LogLine(vts::server::LogLevel::kError,
                          {{"event", "exit"}, {"detail", st.ToString()}});

@@ -100,10 +100,10 @@ def compare_actions(remote_json, local_json, episodes, what):
 
 
 def scenario_client(args, workdir):
-    config = os.path.join(workdir, "server.json")  # also exercises --config
-    with open(config, "w") as f:
-        json.dump({"log_requests": False, "workers": 1, "reflection": True}, f)
-    server = Server(args, workdir, "--config", config)
+    flagfile = os.path.join(workdir, "server.flags")  # also exercises --flagfile
+    with open(flagfile, "w") as f:
+        f.write("--log_requests=false\n--workers=1\n--reflection\n")
+    server = Server(args, workdir, "--flagfile", flagfile)
     for what, remote_model, local_model, episodes in [
             ("oracle", "floor/oracle", "oracle", 3),
             ("learned floor/v1", "floor/v1", os.path.join(args.models, "floor", "v1"), 3)]:
@@ -244,6 +244,33 @@ def scenario_drain(args, workdir):
         fail("server log lacks per-request lines")
 
 
+def scenario_config(args, workdir):
+    """A flag on the command line overrides the same flag in a --flagfile, even when the file
+    comes later; a flag only in the file applies."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    flagfile = os.path.join(workdir, "server.flags")
+    with open(flagfile, "w") as f:
+        f.write("--max_sessions=1\n--log_requests=false\n")
+    server = Server(args, workdir, "--max_sessions", "2", "--flagfile", flagfile)
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    codes = []
+    for seed in range(3):
+        try:
+            stub.Reset(planner_pb2.ResetRequest(model="floor/oracle", seed=seed), timeout=30)
+            codes.append("OK")
+        except grpc.RpcError as e:
+            codes.append(e.code().name)
+    if codes != ["OK", "OK", "RESOURCE_EXHAUSTED"]:
+        server.dump()
+        fail(f"expected the command line's --max_sessions 2 (two sessions, the third refused), "
+             f"got {codes}")
+    records = log_records(server.stop())
+    if any("rpc" in r for r in records):
+        fail("--log_requests=false from the flagfile was not applied: request lines were logged")
+    print("command line over flagfile: --max_sessions 2 held; the file's --log_requests applied")
+
+
 def http_exchange(port, request_bytes):
     """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
     reply = b""
@@ -351,7 +378,7 @@ def scenario_hostile(args, workdir):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
-                                             "metrics_port", "hostile"])
+                                             "metrics_port", "hostile", "config"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
