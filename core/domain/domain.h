@@ -3,7 +3,8 @@
 // Everything is batched over particles and writes into caller-owned buffers, so the planner's hot
 // loop never allocates. A Domain is immutable after construction and thread safe: one instance is
 // shared by every session that uses it. Task overrides (extra traps, another goal) are constructor
-// arguments of the concrete domain (see domain_factory.h), never globals.
+// arguments of the concrete domain (see domain_factory.h), never globals. Every domain passes the
+// contract in tests/testing/domain_conformance.h.
 #pragma once
 
 #include <algorithm>
@@ -90,7 +91,8 @@ class Domain {
   // INVALID_ARGUMENT saying what was wrong.
   virtual absl::Status ValidateObservation(const Observation& observation) const = 0;
 
-  // [optional] The certainty-equivalent greedy action for `belief` (the baseline planner).
+  // [required] The certainty-equivalent greedy action for `belief`: the baseline planner, and the
+  // planner's answer when a search is cancelled before its first simulation.
   virtual int GreedyAction(const ParticleSet& belief) const = 0;
 
   // [optional] How far a belief's mean state is from the true state (the evaluation's particle

@@ -5,8 +5,11 @@
 //   Propose  P(o) → fresh particles near the states that could have produced o;
 //   Generate G(s) → an imagined observation, already encoded as features (so the tree never decodes
 //            an image only to re-encode it).
-// The analytic oracle (oracle_models.h) and the LibTorch networks implement the same interface, so
-// the filter and the planner cannot tell them apart and tests can swap one for the other.
+// The analytic oracle (floor_oracle_model.h, made by name in oracle_factory.h), the learned networks
+// run without torch (mlp_floor_model.h, lightdark_model.h) and decorators such as
+// timed_observation_model.h implement the same interface, so the filter and the planner cannot tell
+// them apart and tests can swap one for another. tests/testing/observation_model_conformance.h
+// holds the contract every implementation passes.
 // Implementations are immutable after construction and thread safe for concurrent const calls.
 #pragma once
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/domain/domain_factory.h"
+#include "tests/testing/domain_conformance.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::domain {
@@ -316,3 +317,8 @@ TEST(DomainFactoryTest, OverridesAndErrors) {
 
 }  // namespace
 }  // namespace vts::domain
+
+namespace vts::testing {
+INSTANTIATE_TYPED_TEST_SUITE_P(Floor, DomainConformance,
+                               DefaultConstructed<domain::FloorPositioning>);
+}  // namespace vts::testing

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/models/oracle_factory.h"
+#include "tests/testing/observation_model_conformance.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::models {
@@ -81,3 +82,8 @@ TEST(OracleFactoryTest, KnowsFloorOnly) {
 
 }  // namespace
 }  // namespace vts::models
+
+namespace vts::testing {
+using FloorOracleCase = DefaultModelCase<models::FloorOracleModel, domain::FloorPositioning>;
+INSTANTIATE_TYPED_TEST_SUITE_P(FloorOracle, ObservationModelConformance, FloorOracleCase);
+}  // namespace vts::testing

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "core/models/floor_oracle_model.h"
+#include "tests/testing/observation_model_conformance.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::models {
@@ -96,3 +97,16 @@ TEST(TimedObservationModelTest, ClockSumsThisThreadsCallsAndTakeRestarts) {
 
 }  // namespace
 }  // namespace vts::models
+
+namespace vts::testing {
+struct TimedFloorOracleCase {
+  static std::shared_ptr<const models::ObservationModel> MakeModel() {
+    return std::make_shared<models::TimedObservationModel>(
+        std::make_shared<models::FloorOracleModel>());
+  }
+  static std::unique_ptr<const domain::Domain> MakeDomain() {
+    return std::make_unique<domain::FloorPositioning>();
+  }
+};
+INSTANTIATE_TYPED_TEST_SUITE_P(TimedFloorOracle, ObservationModelConformance, TimedFloorOracleCase);
+}  // namespace vts::testing
