@@ -170,9 +170,10 @@ TEST(PftDpwRulesTest, ReturnsAreDiscountedOncePerStep) {
 }
 
 // 0 → 1 ends with 5; state 1 is worth 100 as a leaf and pays 1000 if moved from. Every simulation
-// returns exactly 5: no leaf value for a terminal belief, no search below it.
+// returns exactly 5: no leaf value for a terminal belief, no search below it. (A terminal node's
+// particles are never written, so every state is given a nonzero leaf value.)
 TEST(PftDpwRulesTest, ATerminalBeliefEndsTheReturn) {
-  const ScriptedDomain goal({{{1, 5.0f, true}}, {{1, 1000.0f, true}}}, {0, 100});
+  const ScriptedDomain goal({{{1, 5.0f, true}}, {{1, 1000.0f, true}}}, {7, 100});
   PlannerOptions options = ScriptOptions();
   options.discount = 0.5;
   const PlanResult r = PlanFromZero(goal, options, 5);
