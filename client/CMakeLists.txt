@@ -14,7 +14,7 @@ add_executable(vts-client vts_client.cc)
 target_link_libraries(vts-client PRIVATE vts_client vts_warnings absl::flags absl::flags_parse
   absl::str_format)
 
-add_executable(vts-loadgen vts_loadgen.cc)
+add_executable(vts-loadgen vts_loadgen.cc latency_histogram.cc)
 # server/metrics.cc only for StatusCodeName; linking vts_server keeps one definition of the names.
 target_link_libraries(vts-loadgen PRIVATE vts_client vts_server vts_warnings absl::flags
   absl::flags_parse absl::str_format Threads::Threads)

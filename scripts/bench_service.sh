@@ -51,10 +51,10 @@ done
 echo "== session cap 8, 16 sessions"
 start_server "$cap_port" --workers 2 --max_sessions 8
 "$bin/vts-loadgen" --server "127.0.0.1:$cap_port" --model "$model" --concurrency 16 \
-    --warmup_s 1 --measure_s 5 --json "$out/load_cap.json" | tee "$out/load_cap.txt"
+    --max_error_rate 1 --warmup_s 1 --measure_s 5 --json "$out/load_cap.json" | tee "$out/load_cap.txt"
 
 echo "== worker queue capped at 8, 64 sessions"
 queue_port=50193
 start_server "$queue_port" --workers 2 --queue_capacity 8
 "$bin/vts-loadgen" --server "127.0.0.1:$queue_port" --model "$model" --concurrency 64 \
-    --warmup_s 1 --measure_s 5 --json "$out/load_queue.json" | tee "$out/load_queue.txt"
+    --max_error_rate 1 --warmup_s 1 --measure_s 5 --json "$out/load_queue.json" | tee "$out/load_queue.txt"

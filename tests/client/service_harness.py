@@ -119,6 +119,23 @@ def scenario_client(args, workdir):
     server.stop()
 
 
+def run_rc(cmd, timeout=120):
+    """Runs cmd, returns (exit code, output) without failing on a non-zero exit."""
+    print("+", " ".join(cmd), flush=True)
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=timeout * TIMEOUT_SCALE)
+    print(done.stdout, flush=True)
+    return done.returncode, done.stdout
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        fail(f"{path} is not a PNG")
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
 def scenario_loadgen(args, workdir):
     server = Server(args, workdir, "--log_requests=false", "--max_sessions", "3")
     out = os.path.join(workdir, "load.json")
@@ -126,9 +143,35 @@ def scenario_loadgen(args, workdir):
             "--json", out]
     run(base + ["--concurrency", "2"])
     report = json.load(open(out))
-    if report["rpcs"]["ObserveAndPlan"]["ok"] < 1:
+    if report["rpcs"]["ObserveAndPlan"]["ok"] < 1 or report["domain"] != "floor":
         fail("no successful ObserveAndPlan under load")
-    run(base + ["--concurrency", "6"])  # more sessions than the cap of 3
+    width, height = png_size(os.path.join(workdir, "load.png"))
+    print(f"latency histogram load.png: {width}x{height}")
+    # Light-Dark: the domain comes from ListModels, so the observations are its camera frames.
+    run(base + ["--model", "lightdark/v3", "--concurrency", "2", "--queries", "20",
+                "--max_error_rate", "0"], timeout=180)
+    report = json.load(open(out))
+    if report["domain"] != "lightdark" or report["failed"] != 0 or \
+            report["rpcs"]["ObserveAndPlan"]["ok"] < 1:
+        fail(f"loadgen on lightdark/v3: expected successes and no failure, got {report}")
+    # Open loop: a fixed schedule of sends, whatever the answers.
+    run(base + ["--concurrency", "2", "--request_rate", "20"])
+    report = json.load(open(out))
+    if report["mode"] != "open" or report["rpcs"]["ObserveAndPlan"]["ok"] < 1:
+        fail(f"open-loop run: expected successful calls, got {report}")
+    # Every call failing (a model the server does not have) is a failed run.
+    rc, _ = run_rc(base + ["--model", "nope/v1", "--domain", "floor", "--concurrency", "1"])
+    if rc == 0 or json.load(open(out))["failed"] < 1:
+        fail(f"loadgen exited {rc} although every call failed")
+    rc, output = run_rc(base + ["--model", "nope/v1", "--concurrency", "1"])
+    if rc == 0 or "not served" not in output:
+        fail(f"loadgen on an unknown model exited {rc} without naming the problem")
+    rc, output = run_rc(base[:-1] + [os.path.join(workdir, "no_such_dir", "load.json"),
+                                     "--measure_s", "0.3"])
+    if rc == 0 or "failed to write" not in output:
+        fail(f"loadgen exited {rc} although its --json could not be written")
+    # More sessions than the cap of 3: the refusals are the point, so any error rate passes.
+    run(base + ["--concurrency", "6", "--max_error_rate", "1"])
     report = json.load(open(out))
     codes = report["rpcs"].get("Reset", {}).get("codes", {})
     if codes.get("RESOURCE_EXHAUSTED", 0) < 1:
