@@ -1,8 +1,10 @@
 // File: planning_service.cc
-// Handlers of vts.v1.PlannerService. Each one converts and validates on the gRPC thread (cheap,
+// Handlers of vts.v1.PlannerService. Each one validates what it can on the gRPC thread (cheap,
 // never blocking), looks up the session, and queues the rest on the worker pool; the worker takes
-// the session mutex (calls on one session wait for each other, see session_store.h), calls the
-// Agent through session_ops and finishes the call. A call that fails validation changes nothing.
+// the session mutex (calls on one session wait for each other, see session_store.h), converts an
+// observation against the session's model (an image must have its shape before it is decoded),
+// calls the Agent through session_ops and finishes the call. A call that fails validation changes
+// nothing.
 #include "server/planning_service.h"
 
 #include "absl/strings/str_cat.h"
@@ -133,22 +135,22 @@ grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* 
                                                    v1::ObserveResponse* resp) {
   Call* call = new Call("Observe", req->session_id(), metrics_, options_.log_requests);
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  absl::StatusOr<Observation> observation =
-      session.ok() ? ObservationFromProto(req->observation()) : session.status();
-  if (!observation.ok()) {
-    call->Done(observation.status());
+  if (!session.ok()) {
+    call->Done(session.status());
     return call;
   }
-  Submit(call,
-         [this, ctx, call, req, resp, session = *session, observation = std::move(*observation)](
-             planner::PlannerWorkspace&, std::chrono::microseconds) {
-           std::lock_guard<std::mutex> lock(session->mutex);
-           if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok())
-             return st;
-           absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
-           if (!action.ok()) return action.status();
-           return ObserveLocked(*session, *action, observation, metrics_, resp);
-         });
+  Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace&,
+                                                                std::chrono::microseconds) {
+    std::lock_guard<std::mutex> lock(session->mutex);
+    if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
+    // Decoded here, under the lock: the image must have the session's model's shape.
+    absl::StatusOr<Observation> observation =
+        ObservationFromProto(req->observation(), session->agent->domain().spec());
+    if (!observation.ok()) return observation.status();
+    absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
+    if (!action.ok()) return action.status();
+    return ObserveLocked(*session, *action, *observation, metrics_, resp);
+  });
   return call;
 }
 
@@ -178,30 +180,29 @@ grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerCo
                                                           v1::ObserveAndPlanResponse* resp) {
   Call* call = new Call("ObserveAndPlan", req->session_id(), metrics_, options_.log_requests);
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  absl::StatusOr<Observation> observation =
-      session.ok() ? ObservationFromProto(req->observation()) : session.status();
-  if (!observation.ok()) {
-    call->Done(observation.status());
+  if (!session.ok()) {
+    call->Done(session.status());
     return call;
   }
-  Submit(call,
-         [this, ctx, call, req, resp, session = *session, observation = std::move(*observation)](
-             planner::PlannerWorkspace& ws, std::chrono::microseconds waited) {
-           std::lock_guard<std::mutex> lock(session->mutex);
-           // Settings and deadline are checked before the belief changes.
-           if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok())
-             return st;
-           absl::StatusOr<PlanSetup> setup =
-               PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
-           if (!setup.ok()) return setup.status();
-           absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
-           if (!action.ok()) return action.status();
-           absl::Status st =
-               ObserveLocked(*session, *action, observation, metrics_, resp->mutable_observe());
-           if (!st.ok()) return st;
-           resp->mutable_plan()->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
-           return PlanLocked(*session, std::move(*setup), ws, metrics_, resp->mutable_plan());
-         });
+  Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace& ws,
+                                                                std::chrono::microseconds waited) {
+    std::lock_guard<std::mutex> lock(session->mutex);
+    // Observation, settings and deadline are checked before the belief changes.
+    if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
+    absl::StatusOr<Observation> observation =
+        ObservationFromProto(req->observation(), session->agent->domain().spec());
+    if (!observation.ok()) return observation.status();
+    absl::StatusOr<PlanSetup> setup =
+        PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
+    if (!setup.ok()) return setup.status();
+    absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
+    if (!action.ok()) return action.status();
+    absl::Status st =
+        ObserveLocked(*session, *action, *observation, metrics_, resp->mutable_observe());
+    if (!st.ok()) return st;
+    resp->mutable_plan()->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
+    return PlanLocked(*session, std::move(*setup), ws, metrics_, resp->mutable_plan());
+  });
   return call;
 }
 

@@ -1,6 +1,9 @@
 // File: proto_convert.cc
 // Proto <-> core conversions with field-path validation errors. Image decoding uses OpenCV
-// (imdecode returns BGR; the core wants RGB). Numbers are range-checked here only where a bad
+// (imdecode returns BGR; the core wants RGB), and only after the PNG/JPEG header has declared
+// exactly the model's shape, so a small file that would decode to gigapixels costs nothing; the
+// header's format signature also keeps imdecode from reaching any other codec. Bounds on sizes
+// and counts come from wire/limits.h. Numbers are range-checked here only where a bad
 // value could not be represented in core types (NaN durations); the rest is
 // PlannerOptions::Validate.
 #include "server/proto_convert.h"
@@ -11,6 +14,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/util/status_macros.h"
+#include "wire/image_header.h"
+#include "wire/limits.h"
 
 namespace vts::server {
 namespace {
@@ -19,33 +24,73 @@ absl::Status Invalid(const std::string& field, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(field, ": ", what));
 }
 
-constexpr int64_t kMaxImageSide = 4096;
+std::string ShapeText(int64_t height, int64_t width, int64_t channels) {
+  return absl::StrCat(height, "x", width, "x", channels);
+}
 
-absl::StatusOr<Observation> ImageFromProto(const v1::Image& image, const std::string& field) {
+// The model's shape, from the header alone: a mismatch is refused before a decoder allocates.
+absl::Status CheckEncodedHeader(const v1::Image& image, const domain::DomainSpec& model,
+                                const std::string& field) {
+  if (image.data().size() > wire::kMaxEncodedImageBytes) {
+    return Invalid(field + ".data", absl::StrCat("has ", image.data().size(), " bytes; at most ",
+                                                 wire::kMaxEncodedImageBytes, " are accepted"));
+  }
+  const std::string_view data(image.data());
+  absl::StatusOr<wire::ImageHeader> header =
+      image.encoding() == v1::Image::PNG ? wire::PngHeader(data) : wire::JpegHeader(data);
+  if (!header.ok()) return Invalid(field + ".data", std::string(header.status().message()));
+  if (header->height != model.image_height || header->width != model.image_width ||
+      header->channels != model.image_channels || header->bits != 8) {
+    return Invalid(
+        field, absl::StrCat("the ", v1::Image::Encoding_Name(image.encoding()), " header declares ",
+                            ShapeText(header->height, header->width, header->channels), " with ",
+                            header->bits, "-bit samples; the model takes ",
+                            ShapeText(model.image_height, model.image_width, model.image_channels),
+                            " with 8-bit samples"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Observation> ImageFromProto(const v1::Image& image, const domain::DomainSpec& model,
+                                           const std::string& field) {
+  if (model.image_height == 0) {
+    return Invalid(field, absl::StrCat("the model takes vector observations of ",
+                                       model.observation_dim, " values, not images"));
+  }
   Observation o;
   if (image.encoding() == v1::Image::RAW_RGB8) {
-    if (image.height() <= 0 || image.width() <= 0 || image.channels() != 3 ||
-        image.height() > kMaxImageSide || image.width() > kMaxImageSide) {
-      return Invalid(field, absl::StrCat("raw RGB8 image needs 1..", kMaxImageSide,
-                                         " rows and columns and 3 channels, got ", image.height(),
-                                         "x", image.width(), "x", image.channels()));
+    if (image.height() != model.image_height || image.width() != model.image_width ||
+        image.channels() != model.image_channels) {
+      return Invalid(field, absl::StrCat("raw RGB8 image of ",
+                                         ShapeText(image.height(), image.width(), image.channels()),
+                                         "; the model takes ",
+                                         ShapeText(model.image_height, model.image_width,
+                                                   model.image_channels)));
     }
-    const int64_t expected = int64_t{image.height()} * image.width() * 3;
+    const int64_t expected = int64_t{image.height()} * image.width() * image.channels();
     if (static_cast<int64_t>(image.data().size()) != expected) {
       return Invalid(field + ".data",
-                     absl::StrCat("has ", image.data().size(), " bytes; a ", image.height(), "x",
-                                  image.width(), "x3 image needs ", expected));
+                     absl::StrCat("has ", image.data().size(), " bytes; a ",
+                                  ShapeText(image.height(), image.width(), image.channels()),
+                                  " image needs ", expected));
     }
     o.pixels.assign(image.data().begin(), image.data().end());
     o.height = image.height();
     o.width = image.width();
-    o.channels = 3;
+    o.channels = image.channels();
     return o;
   }
   if (image.encoding() != v1::Image::PNG && image.encoding() != v1::Image::JPEG) {
     return Invalid(field + ".encoding", absl::StrCat("unknown value ", image.encoding()));
   }
   if (image.data().empty()) return Invalid(field + ".data", "is empty");
+  if ((image.height() != 0 && image.height() != model.image_height) ||
+      (image.width() != 0 && image.width() != model.image_width)) {
+    return Invalid(field,
+                   absl::StrCat("declared shape ", image.height(), "x", image.width(),
+                                "; the model takes ", model.image_height, "x", model.image_width));
+  }
+  VTS_RETURN_IF_ERROR(CheckEncodedHeader(image, model, field));
   const cv::Mat bytes(1, static_cast<int>(image.data().size()), CV_8UC1,
                       const_cast<char*>(image.data().data()));
   cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
@@ -54,10 +99,10 @@ absl::StatusOr<Observation> ImageFromProto(const v1::Image& image, const std::st
                    absl::StrCat("is not a decodable ", v1::Image::Encoding_Name(image.encoding()),
                                 " image (", image.data().size(), " bytes)"));
   }
-  if ((image.height() != 0 && image.height() != bgr.rows) ||
-      (image.width() != 0 && image.width() != bgr.cols)) {
-    return Invalid(field, absl::StrCat("declared shape ", image.height(), "x", image.width(),
-                                       " but the image decodes to ", bgr.rows, "x", bgr.cols));
+  if (bgr.rows != model.image_height || bgr.cols != model.image_width) {
+    return Invalid(field, absl::StrCat("the image decodes to ", bgr.rows, "x", bgr.cols,
+                                       " although its header declares ", model.image_height, "x",
+                                       model.image_width));
   }
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -94,15 +139,21 @@ absl::StatusOr<domain::Region> RegionFromProto(const v1::Region& r, const std::s
 }  // namespace
 
 absl::StatusOr<Observation> ObservationFromProto(const v1::Observation& proto,
+                                                 const domain::DomainSpec& model,
                                                  const std::string& field) {
   switch (proto.kind_case()) {
     case v1::Observation::kVector: {
+      if (proto.vector().values_size() > wire::kMaxObservationValues) {
+        return Invalid(field + ".vector.values",
+                       absl::StrCat("has ", proto.vector().values_size(), " values; at most ",
+                                    wire::kMaxObservationValues, " are accepted"));
+      }
       Observation o;
       o.values.assign(proto.vector().values().begin(), proto.vector().values().end());
       return o;  // size and finiteness are the domain's to judge
     }
     case v1::Observation::kImage:
-      return ImageFromProto(proto.image(), field + ".image");
+      return ImageFromProto(proto.image(), model, field + ".image");
     default:
       return Invalid(field, "is missing (set vector or image)");
   }
@@ -192,6 +243,11 @@ void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* s)
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
                                                     const std::string& field) {
   domain::TaskOverrides task;
+  if (proto.extra_traps_size() > wire::kMaxExtraTraps) {
+    return Invalid(field + ".extra_traps",
+                   absl::StrCat("has ", proto.extra_traps_size(), " regions; at most ",
+                                wire::kMaxExtraTraps, " are accepted"));
+  }
   for (int i = 0; i < proto.extra_traps_size(); ++i) {
     VTS_ASSIGN_OR_RETURN(
         domain::Region r,

@@ -15,8 +15,11 @@
 
 namespace vts::server {
 
-// Vector or image (raw RGB8, or PNG/JPEG decoded with OpenCV to RGB8).
+// Vector or image (raw RGB8, or PNG/JPEG decoded with OpenCV to RGB8). An image must have
+// `model`'s exact shape (an encoded one's header is checked before decoding); a vector's length is
+// only capped here (the domain judges it).
 absl::StatusOr<Observation> ObservationFromProto(const v1::Observation& proto,
+                                                 const domain::DomainSpec& model,
                                                  const std::string& field = "observation");
 void ObservationToProto(const Observation& observation, v1::Observation* proto);
 

@@ -12,9 +12,6 @@ namespace vts::wire {
 // a few kilobytes; the header must declare exactly the model's shape, so this only bounds the
 // bytes a decoder is given.
 inline constexpr size_t kMaxEncodedImageBytes = 1 << 20;
-// Rows or columns of any image the wire accepts, whatever the model (raw images are checked
-// against the model's exact shape as well).
-inline constexpr int kMaxImageSide = 4096;
 // Values in a vector observation (the domains take a handful).
 inline constexpr int kMaxObservationValues = 1024;
 // TaskOverrides.extra_traps: every decision's rollouts test every trap.

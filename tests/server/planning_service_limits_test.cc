@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <mutex>
+#include <opencv2/imgcodecs.hpp>
 #include <thread>
 
 #include "tests/server/rpc_helpers.h"
@@ -226,6 +227,31 @@ TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
   mean.set_max_backup(0.0);
   EXPECT_EQ(reset("lightdark/v3", mean).max_backup(), 0.0);   // a request overrides it
   EXPECT_EQ(reset("lightdark/v3", mean).queries(), 100);
+}
+
+// The image must have the session's model's shape before it is decoded: a few hundred bytes that
+// declare 30000x30000 pixels (8 GB decoded) are refused at once and the session keeps working.
+TEST(PlanningServiceTest, ImageSessionsRefuseAHugeDeclaredImageBeforeDecoding) {
+  InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
+  server.LoadModels(VTS_SOURCE_DIR "/models");
+  auto& stub = server.stub();
+  const std::string id = NewSession(stub, "lightdark/v3").session_id();
+  ASSERT_FALSE(id.empty());
+  std::vector<uchar> bytes;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(32, 32, CV_8UC3, cv::Scalar(40, 80, 120)), bytes));
+  const std::string png(bytes.begin(), bytes.end());
+  std::string bomb = png;
+  const char huge[4] = {0, 0, 0x75, 0x30};
+  bomb.replace(16, 4, huge, 4);
+  bomb.replace(20, 4, huge, 4);
+  v1::Observation observation;
+  observation.mutable_image()->set_encoding(v1::Image::PNG);
+  observation.mutable_image()->set_data(bomb);
+  ExpectCode(Observe(stub, id, std::nullopt, observation), grpc::StatusCode::INVALID_ARGUMENT,
+             "header declares 30000x30000x3 with 8-bit samples; the model takes 32x32x3");
+  observation.mutable_image()->set_data(png);
+  const grpc::Status st = Observe(stub, id, std::nullopt, observation);
+  EXPECT_TRUE(st.ok()) << st.error_message();
 }
 
 TEST(PlanningServiceTest, ServesTheShippedBundles) {

@@ -164,13 +164,7 @@ TEST(PlanningServiceTest, BadInputsAreRejectedAndChangeNothing) {
   garbage.mutable_image()->set_encoding(v1::Image::PNG);
   garbage.mutable_image()->set_data("definitely not a png");
   ExpectCode(Observe(stub, id, 0, garbage), grpc::StatusCode::INVALID_ARGUMENT,
-             "observation.image.data: is not a decodable PNG");
-  v1::Observation short_raw;
-  short_raw.mutable_image()->set_height(2);
-  short_raw.mutable_image()->set_width(2);
-  short_raw.mutable_image()->set_channels(3);
-  short_raw.mutable_image()->set_data(std::string(5, '\0'));
-  ExpectCode(Observe(stub, id, 0, short_raw), grpc::StatusCode::INVALID_ARGUMENT, "needs 12");
+             "observation.image: the model takes vector observations of 4 values");
 
   v1::PlanResponse plan;
   v1::PlannerSettings too_many;

@@ -9,12 +9,40 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/testing/status_matchers.h"
+#include "wire/limits.h"
 
 namespace vts::server {
 namespace {
 
 using ::testing::HasSubstr;
 using vts::testing::StatusIs;
+
+// A model that takes `height` x `width` RGB images, and one that takes 4-value vectors.
+domain::DomainSpec ImageModel(int height, int width) {
+  domain::DomainSpec spec;
+  spec.image_height = height;
+  spec.image_width = width;
+  spec.image_channels = 3;
+  return spec;
+}
+domain::DomainSpec VectorModel() {
+  domain::DomainSpec spec;
+  spec.observation_dim = 4;
+  return spec;
+}
+
+v1::Observation Encoded(v1::Image::Encoding encoding, const std::string& bytes) {
+  v1::Observation proto;
+  proto.mutable_image()->set_encoding(encoding);
+  proto.mutable_image()->set_data(bytes);
+  return proto;
+}
+
+std::string Encode(const char* extension, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  EXPECT_TRUE(cv::imencode(extension, image, bytes));
+  return std::string(bytes.begin(), bytes.end());
+}
 
 TEST(ProtoConvertTest, PngDecodesToRgb) {
   cv::Mat bgr(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));  // B, G, R
@@ -23,7 +51,7 @@ TEST(ProtoConvertTest, PngDecodesToRgb) {
   v1::Observation proto;
   proto.mutable_image()->set_encoding(v1::Image::PNG);
   proto.mutable_image()->set_data(png.data(), png.size());
-  auto o = ObservationFromProto(proto);
+  auto o = ObservationFromProto(proto, ImageModel(2, 3));
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->height, 2);
   EXPECT_EQ(o->width, 3);
@@ -32,8 +60,56 @@ TEST(ProtoConvertTest, PngDecodesToRgb) {
   EXPECT_EQ(o->pixels[2], 10);
 
   proto.mutable_image()->set_height(5);
-  EXPECT_THAT(ObservationFromProto(proto),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("decodes to 2x3")));
+  EXPECT_THAT(ObservationFromProto(proto, ImageModel(2, 3)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("declared shape 5x0; the model takes 2x3")));
+}
+
+TEST(ProtoConvertTest, EncodedImagesMustDeclareTheModelsShapeBeforeDecoding) {
+  const domain::DomainSpec model = ImageModel(32, 32);
+  EXPECT_TRUE(
+      ObservationFromProto(
+          Encoded(v1::Image::JPEG, Encode(".jpg", cv::Mat(32, 32, CV_8UC3, cv::Scalar(9)))), model)
+          .ok());
+  // A few hundred bytes that declare 30000x30000: refused from the header, never decoded.
+  std::string bomb = Encode(".png", cv::Mat(32, 32, CV_8UC3, cv::Scalar(0)));
+  const char huge[4] = {0, 0, 0x75, 0x30};
+  bomb.replace(16, 4, huge, 4);
+  bomb.replace(20, 4, huge, 4);
+  EXPECT_THAT(ObservationFromProto(Encoded(v1::Image::PNG, bomb), model),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("header declares 30000x30000x3 with 8-bit samples; the model "
+                                 "takes 32x32x3")));
+  EXPECT_THAT(
+      ObservationFromProto(
+          Encoded(v1::Image::PNG, Encode(".png", cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)))), model),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("declares 32x32x1")));
+  EXPECT_THAT(
+      ObservationFromProto(
+          Encoded(v1::Image::PNG, Encode(".png", cv::Mat(32, 32, CV_16UC3, cv::Scalar(0)))), model),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("16-bit")));
+  // The declared encoding must match the bytes: a JPEG sent as PNG reaches no decoder.
+  EXPECT_THAT(
+      ObservationFromProto(
+          Encoded(v1::Image::PNG, Encode(".jpg", cv::Mat(32, 32, CV_8UC3, cv::Scalar(0)))), model),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("no PNG signature")));
+  std::string oversized = Encode(".png", cv::Mat(32, 32, CV_8UC3, cv::Scalar(0)));
+  oversized.resize(wire::kMaxEncodedImageBytes + 1);
+  EXPECT_THAT(ObservationFromProto(Encoded(v1::Image::PNG, oversized), model),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("has 1048577 bytes; at most 1048576")));
+}
+
+TEST(ProtoConvertTest, ObservationsMustSuitTheModelsKind) {
+  v1::Observation vector;
+  vector.mutable_vector()->mutable_values()->Resize(wire::kMaxObservationValues + 1, 0.0f);
+  EXPECT_THAT(ObservationFromProto(vector, VectorModel()),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("observation.vector.values: has 1025 values; at most 1024")));
+  EXPECT_THAT(
+      ObservationFromProto(
+          Encoded(v1::Image::PNG, Encode(".png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(0)))),
+          VectorModel()),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("takes vector observations of 4")));
 }
 
 TEST(ProtoConvertTest, RawImageRoundTrips) {
@@ -44,12 +120,17 @@ TEST(ProtoConvertTest, RawImageRoundTrips) {
   image.pixels = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
   v1::Observation proto;
   ObservationToProto(image, &proto);
-  auto back = ObservationFromProto(proto);
+  auto back = ObservationFromProto(proto, ImageModel(2, 2));
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->pixels, image.pixels);
+  EXPECT_THAT(ObservationFromProto(proto, ImageModel(4, 4)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("the model takes 4x4x3")));
+  proto.mutable_image()->set_data("short");
+  EXPECT_THAT(ObservationFromProto(proto, ImageModel(2, 2)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("needs 12")));
   proto.mutable_image()->set_channels(1);
-  EXPECT_THAT(ObservationFromProto(proto),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 channels")));
+  EXPECT_THAT(ObservationFromProto(proto, ImageModel(2, 2)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("raw RGB8 image of 2x2x1")));
 }
 
 TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
@@ -145,6 +226,11 @@ TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
   proto.mutable_extra_traps(0)->set_radius(-1);
   EXPECT_THAT(TaskFromProto(proto),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("task.extra_traps[0]")));
+  v1::TaskOverrides crowded;
+  for (int i = 0; i <= wire::kMaxExtraTraps; ++i) TaskToProto(task, &crowded);
+  EXPECT_THAT(TaskFromProto(crowded),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("task.extra_traps: has 33 regions; at most 32")));
 
   planner::PlanResult plan;
   plan.action = 3;
