@@ -25,7 +25,8 @@
 #include "core/eval/report.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "vts-server address");
-ABSL_FLAG(std::string, domain, "floor", "domain simulated on the client: floor");
+ABSL_FLAG(std::string, domain, "floor",
+          "domain simulated on the client: floor, lightdark or lightdark-occlusion");
 ABSL_FLAG(std::string, model, "oracle",
           "model name on the server ('oracle' means <domain>/oracle)");
 ABSL_FLAG(int, episodes, 10, "number of episodes");

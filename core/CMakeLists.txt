@@ -23,9 +23,12 @@ target_link_libraries(vts_core
 # vts_eval: the evaluation harness (episodes, reports, pictures), shared by vts-eval and vts-client.
 add_library(vts_eval
   domain/floor_render.cc
+  domain/map_picture.cc
+  eval/belief_spread.cc
   eval/environment.cc
   eval/episode_runner.cc
   eval/local_controller.cc
+  eval/q_chart.cc
   eval/render.cc
   eval/report.cc
 )

@@ -14,6 +14,7 @@ function(vts_add_test source)
 endfunction()
 
 vts_add_test(core/domain/floor_positioning_test)
+vts_add_test(core/domain/floor_render_test LIBS vts_eval)
 vts_add_test(core/belief/particle_filter_test)
 vts_add_test(core/planner/pft_dpw_test)
 vts_add_test(core/planner/pft_dpw_rules_test)
@@ -23,6 +24,7 @@ vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
 vts_add_test(core/agent/tuned_options_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
+vts_add_test(core/eval/render_test LIBS vts_eval)
 # No file names the spec folder outside the repository; every docs/<name>.md §N pointer resolves.
 add_test(NAME docs_self_contained
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/self_contained_test.py

@@ -1,6 +1,8 @@
 // File: floor_render.h
-// Pictures of Floor Positioning for people: the map with its walls, goals (green) and traps (red),
-// the true path so far (blue) and the belief's particles (orange), as an OpenCV BGR image.
+// Pictures of Floor Positioning for people: the map with its walls, wall bands (grey: the only
+// places where the two floors look different), goals (green) and traps (red), and the layers of
+// map_picture.h (true path, weighted particles, planned action, belief-mean path), as an OpenCV
+// BGR image.
 #pragma once
 
 #include <vector>
@@ -8,11 +10,15 @@
 #include <opencv2/core.hpp>
 
 #include "core/domain/floor_positioning.h"
+#include "core/domain/map_picture.h"
 
 namespace vts::domain {
 
-// `path` holds the true states up to now (the last one is the current state).
-cv::Mat RenderFloor(const FloorPositioning& floor, const std::vector<Eigen::RowVectorXf>& path,
-                    const ParticleSet& particles, int pixels_per_unit = 400);
+// (2·ppu + 20) × (ppu + 20) pixels: the 2×1 map and a 10-pixel margin.
+cv::Mat RenderFloor(const FloorPositioning& floor, const MapLayers& layers,
+                    int pixels_per_unit = 400);
+
+// The map's own colours (goal, trap, wall band, wall), for the legend.
+std::vector<LegendEntry> FloorLegend();
 
 }  // namespace vts::domain

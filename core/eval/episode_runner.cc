@@ -40,15 +40,19 @@ absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controlle
       VTS_ASSIGN_OR_RETURN(ParticleSet belief, controller.Belief());
       trace->beliefs.push_back(std::move(belief));
       trace->observations.push_back(observation);
-      trace->actions.push_back(decision.action);
+      trace->plans.push_back(decision.plan);
     }
     EnvironmentStep step = env.Step(decision.action);
+    if (trace != nullptr) trace->rewards.push_back(step.reward);
     result.actions.push_back(decision.action);
     result.reward += step.reward;
     if (step.reward < 0) ++result.trap_entries;
     if (step.done) {
       result.success = step.reached_goal;
-      if (trace != nullptr) trace->true_states.push_back(env.state());
+      if (trace != nullptr) {
+        trace->true_states.push_back(env.state());
+        trace->reached_goal = step.reached_goal;
+      }
       break;
     }
     executed = decision.action;

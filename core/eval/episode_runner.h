@@ -20,12 +20,15 @@ struct EpisodeSeeds {
 };
 EpisodeSeeds SeedsForEpisode(uint64_t seed, int episode);
 
-// What a picture of the episode needs: per step the true state, the belief and the observation.
+// What a picture of the episode needs: per decision t the true state, the belief, the observation,
+// the plan (the action and the root actions' values) and the environment's reward for the move.
 struct EpisodeTrace {
-  std::vector<Eigen::RowVectorXf> true_states;  // states[t] is the state observed at step t
+  std::vector<Eigen::RowVectorXf> true_states;  // one per decision, plus the state at the end
   std::vector<ParticleSet> beliefs;             // after the measurement update of step t
   std::vector<Observation> observations;
-  std::vector<int> actions;
+  std::vector<planner::PlanResult> plans;
+  std::vector<double> rewards;                  // environment reward of step t's move
+  bool reached_goal = false;
 };
 
 struct EpisodeResult {

@@ -110,12 +110,18 @@ def scenario_client(args, workdir):
         client_json = os.path.join(workdir, f"client.{episodes}.{remote_model.replace('/', '_')}.json")
         eval_json = os.path.join(workdir, "eval." + os.path.basename(client_json)[len("client."):])
         common = ["--episodes", str(episodes), "--seed", "5", "--json"]
+        render = what == "oracle"
+        client_render, eval_render = client_json + ".pictures", eval_json + ".pictures"
         run([args.client_bin, "--server", server.address, "--model", remote_model,
-             "--concurrency", "2", *common, client_json])
-        run([args.eval_bin, "--model", local_model, *common, eval_json])
+             "--concurrency", "2", *common, client_json,
+             *(["--render", client_render] if render else [])])
+        run([args.eval_bin, "--model", local_model, *common, eval_json,
+             *(["--render", eval_render] if render else [])])
         remote = compare_actions(client_json, eval_json, episodes, what)
         if "overhead_ms_p50" not in remote["service"]:
             fail("vts-client JSON lacks the service section")
+        if render:
+            compare_pictures(client_render, eval_render, remote["per_episode"][0]["steps"])
     server.stop()
 
 
@@ -134,6 +140,23 @@ def png_size(path):
     if head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
         fail(f"{path} is not a PNG")
     return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+
+
+def compare_pictures(remote_dir, local_dir, steps):
+    """vts-client --render draws the remote episode 0 exactly as vts-eval draws it in-process: the
+    same belief, plan and root-action values arrive over the wire, so the PNGs match byte for byte."""
+    expected = [f"episode_0_step_{t:03d}.png" for t in range(steps)] + ["episode_0.png"]
+    for where in (remote_dir, local_dir):
+        names = sorted(os.listdir(where)) if os.path.isdir(where) else []
+        if names != sorted(expected):
+            fail(f"{where}: expected {len(expected)} pictures of episode 0, found {names[:5]}...")
+    for name in expected:
+        remote = open(os.path.join(remote_dir, name), "rb").read()
+        if not remote.startswith(b"\x89PNG\r\n\x1a\n"):
+            fail(f"{name} from vts-client is not a PNG")
+        if remote != open(os.path.join(local_dir, name), "rb").read():
+            fail(f"{name}: vts-client's picture differs from vts-eval's")
+    print(f"vts-client --render == vts-eval --render for {len(expected)} pictures")
 
 
 def scenario_loadgen(args, workdir):

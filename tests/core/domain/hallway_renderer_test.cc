@@ -1,7 +1,7 @@
 // File: hallway_renderer_test.cc
 // The hallway renderer and the Light-Dark sensor: deterministic images, places along the hallway
 // that look different, salt-and-pepper statistics (40% of positions, half white, none in the
-// light), the occlusion square, and the top-down picture's shape.
+// light) and the occlusion square.
 #include "core/domain/hallway_renderer.h"
 
 #include <algorithm>
@@ -13,7 +13,6 @@
 #include <gtest/gtest.h>
 
 #include "core/domain/light_dark.h"
-#include "core/domain/light_dark_render.h"
 
 namespace vts::domain {
 namespace {
@@ -156,22 +155,6 @@ TEST(LightDarkSensorTest, OcclusionIsOneBlackFifteenSquare) {
   }
   EXPECT_LE(changed, 225);
   EXPECT_GT(changed, 150);  // a few clean pixels may already be black
-}
-
-TEST(LightDarkPictureTest, MapAndViewSideBySide) {
-  const LightDark ld;
-  Rng rng(1);
-  ParticleSet belief;
-  ld.SampleInitialStates(rng, 50, belief.states);
-  belief.weights.resize(50);
-  belief.SetUniformWeights();
-  const Eigen::RowVector3f pose(3.0f, 0.4f, 0.0f);
-  const Observation view = ld.Sense(pose, rng);
-  const cv::Mat picture = DrawLightDark(ld, &belief, pose, &view);
-  EXPECT_EQ(picture.rows, 192);
-  EXPECT_EQ(picture.cols, 1088 + 8 + 192);
-  EXPECT_EQ(picture.type(), CV_8UC3);
-  EXPECT_FALSE(DrawLightDark(ld, nullptr, pose, nullptr).empty());
 }
 
 }  // namespace

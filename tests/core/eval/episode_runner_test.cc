@@ -56,12 +56,22 @@ TEST(EpisodeRunnerTest, SameSeedSameEpisode) {
   EXPECT_NE(SeedsForEpisode(7, 3).environment, SeedsForEpisode(7, 4).environment);
 }
 
-TEST(EpisodeRunnerTest, RendersOnePicturePerStep) {
+TEST(EpisodeRunnerTest, TracesEveryDecisionAndRendersOnePicturePerStep) {
   auto floor = std::make_shared<domain::FloorPositioning>();
-  auto controller = MakeController(floor, agent::PlannerKind::kGreedy);
+  auto controller = MakeController(floor, agent::PlannerKind::kVts);
   EpisodeTrace trace;
   auto r = RunEpisode(*floor, *controller, 1, 0, &trace);
   ASSERT_THAT(r, IsOk());
+  ASSERT_EQ(trace.plans.size(), static_cast<size_t>(r->steps));
+  EXPECT_EQ(trace.true_states.size(), trace.plans.size() + 1);
+  for (size_t t = 0; t < trace.plans.size(); ++t) {
+    EXPECT_EQ(trace.plans[t].action, r->actions[t]);
+    EXPECT_FALSE(trace.plans[t].root_actions.empty()) << "step " << t;
+  }
+  EXPECT_EQ(trace.reached_goal, r->success);
+  double reward = 0.0;
+  for (double step : trace.rewards) reward += step;
+  EXPECT_EQ(reward, r->reward);
   const std::string dir = ::testing::TempDir() + "/vts_render_test";
   std::filesystem::remove_all(dir);
   ASSERT_THAT(RenderEpisode(*floor, trace, 0, dir), IsOk());
