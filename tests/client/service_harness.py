@@ -104,13 +104,16 @@ def scenario_client(args, workdir):
     with open(flagfile, "w") as f:
         f.write("--log_requests=false\n--workers=1\n--reflection\n")
     server = Server(args, workdir, "--flagfile", flagfile)
-    for what, remote_model, local_model, episodes in [
-            ("oracle", "floor/oracle", "oracle", 3),
-            ("learned floor/v1", "floor/v1", os.path.join(args.models, "floor", "v1"), 3)]:
+    # Pictures of one episode per domain: Light-Dark's camera images travel to the server too.
+    for what, domain, remote_model, local_model, episodes, render in [
+            ("oracle", "floor", "floor/oracle", "oracle", 3, True),
+            ("learned floor/v1", "floor", "floor/v1", os.path.join(args.models, "floor", "v1"), 3,
+             False),
+            ("learned lightdark/v3", "lightdark", "lightdark/v3",
+             os.path.join(args.models, "lightdark", "v3"), 1, True)]:
         client_json = os.path.join(workdir, f"client.{episodes}.{remote_model.replace('/', '_')}.json")
         eval_json = os.path.join(workdir, "eval." + os.path.basename(client_json)[len("client."):])
-        common = ["--episodes", str(episodes), "--seed", "5", "--json"]
-        render = what == "oracle"
+        common = ["--domain", domain, "--episodes", str(episodes), "--seed", "5", "--json"]
         client_render, eval_render = client_json + ".pictures", eval_json + ".pictures"
         run([args.client_bin, "--server", server.address, "--model", remote_model,
              "--concurrency", "2", *common, client_json,
