@@ -6,21 +6,26 @@
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 
+add_library(vts_channel channel_credentials.cc)
+target_link_libraries(vts_channel PUBLIC gRPC::grpc++ absl::status absl::statusor
+  PRIVATE absl::flags absl::strings vts_warnings)
+target_include_directories(vts_channel PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(vts_client remote_controller.cc)
 target_link_libraries(vts_client PUBLIC vts_eval vts_service_convert vts_proto gRPC::grpc++
   PRIVATE vts_warnings)
 
 add_executable(vts-client vts_client.cc)
-target_link_libraries(vts-client PRIVATE vts_client vts_warnings absl::flags absl::flags_parse
+target_link_libraries(vts-client PRIVATE vts_client vts_channel vts_warnings absl::flags absl::flags_parse
   absl::str_format)
 
 add_executable(vts-loadgen vts_loadgen.cc latency_histogram.cc)
 # server/metrics.cc only for StatusCodeName; linking vts_server keeps one definition of the names.
-target_link_libraries(vts-loadgen PRIVATE vts_client vts_server vts_warnings absl::flags
+target_link_libraries(vts-loadgen PRIVATE vts_client vts_channel vts_server vts_warnings absl::flags
   absl::flags_parse absl::str_format Threads::Threads)
 
 add_executable(vts-health vts_health.cc)
-target_link_libraries(vts-health PRIVATE vts_proto gRPC::grpc++ vts_warnings absl::flags
+target_link_libraries(vts-health PRIVATE vts_channel vts_proto gRPC::grpc++ vts_warnings absl::flags
   absl::flags_parse)
 
 add_executable(vts-world vts_world.cc)

@@ -18,6 +18,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/channel_credentials.h"
 #include "client/latency_stats.h"
 #include "client/remote_controller.h"
 #include "core/domain/domain_factory.h"
@@ -62,8 +63,11 @@ absl::Status Run() {
   const int jobs = std::max(1, std::min(absl::GetFlag(FLAGS_concurrency), episodes));
   const std::string render_dir = absl::GetFlag(FLAGS_render);
   const int render_episodes = render_dir.empty() ? 0 : absl::GetFlag(FLAGS_render_episodes);
-  std::shared_ptr<v1::PlannerService::StubInterface> stub = v1::PlannerService::NewStub(
-      grpc::CreateChannel(absl::GetFlag(FLAGS_server), grpc::InsecureChannelCredentials()));
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      client::ChannelCredentialsFromFlags();
+  if (!credentials.ok()) return credentials.status();
+  std::shared_ptr<v1::PlannerService::StubInterface> stub =
+      v1::PlannerService::NewStub(grpc::CreateChannel(absl::GetFlag(FLAGS_server), *credentials));
 
   std::vector<eval::EpisodeResult> results(episodes);
   std::vector<double> round_trips;

@@ -12,6 +12,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "client/channel_credentials.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "server address");
@@ -22,8 +23,14 @@ ABSL_FLAG(double, wait_s, 0, "poll until SERVING for up to this long");
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("Checks a gRPC server's grpc.health.v1 status.");
   absl::ParseCommandLine(argc, argv);
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      vts::client::ChannelCredentialsFromFlags();
+  if (!credentials.ok()) {
+    std::fprintf(stderr, "vts-health: %s\n", credentials.status().ToString().c_str());
+    return 1;
+  }
   auto stub = grpc::health::v1::Health::NewStub(
-      grpc::CreateChannel(absl::GetFlag(FLAGS_server), grpc::InsecureChannelCredentials()));
+      grpc::CreateChannel(absl::GetFlag(FLAGS_server), *credentials));
   const auto give_up =
       std::chrono::steady_clock::now() +
       std::chrono::milliseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_wait_s) * 1000));

@@ -27,6 +27,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/channel_credentials.h"
 #include "client/latency_histogram.h"
 #include "client/latency_stats.h"
 #include "client/load_pacer.h"
@@ -202,13 +203,16 @@ absl::Status Run() {
   const auto seconds = [](double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   };
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      vts::client::ChannelCredentialsFromFlags();
+  if (!credentials.ok()) return credentials.status();
   // One channel per 16 sessions: one HTTP/2 connection would serialize on a single TCP stream.
   std::vector<std::unique_ptr<vts::v1::PlannerService::Stub>> stubs;
   for (int i = 0; i < (concurrency + 15) / 16; ++i) {
     grpc::ChannelArguments args;
     args.SetInt("grpc.channel_id", i);  // distinct args → distinct connections
-    stubs.push_back(vts::v1::PlannerService::NewStub(grpc::CreateCustomChannel(
-        absl::GetFlag(FLAGS_server), grpc::InsecureChannelCredentials(), args)));
+    stubs.push_back(vts::v1::PlannerService::NewStub(
+        grpc::CreateCustomChannel(absl::GetFlag(FLAGS_server), *credentials, args)));
   }
   const std::string model = absl::GetFlag(FLAGS_model);
   std::string domain_name = absl::GetFlag(FLAGS_domain);
@@ -264,8 +268,8 @@ absl::Status Run() {
               domain_name.c_str(), absl::GetFlag(FLAGS_server).c_str(), concurrency, mode.c_str(),
               window_s);
   // Failed calls get their own latency: overload must be refused fast, not queued.
-  std::printf("%-16s %9s %10s %9s %9s %9s %11s %11s  %s\n", "rpc", "ok", "ok/s", "p50 ms",
-              "p90 ms", "p99 ms", "err p50 ms", "err p99 ms", "codes");
+  std::printf("%-16s %9s %10s %9s %9s %9s %11s %11s  %s\n", "rpc", "ok", "ok/s", "p50 ms", "p90 ms",
+              "p99 ms", "err p50 ms", "err p99 ms", "codes");
   for (const auto& [rpc, by_code] : codes) {
     const std::vector<double>& ms = ok_ms[rpc];
     const std::vector<double>& errors = error_ms[rpc];

@@ -38,6 +38,11 @@ ABSL_FLAG(double, drain_sessions_s, 0,
 ABSL_FLAG(bool, reflection, false, "enable gRPC server reflection");
 ABSL_FLAG(int, max_message_mb, 4, "maximum gRPC message size in MiB");
 ABSL_FLAG(bool, log_requests, true, "one JSON line per request on stderr");
+ABSL_FLAG(std::string, tls_cert_file, "", "PEM server certificate chain; with --tls_key_file: TLS");
+ABSL_FLAG(std::string, tls_key_file, "", "PEM private key of --tls_cert_file");
+ABSL_FLAG(std::string, tls_client_ca_file, "",
+          "PEM CA that client certificates must chain to; set: mTLS (clients without one are "
+          "refused in the handshake)");
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
 
 namespace {
@@ -100,9 +105,14 @@ absl::Status Run() {
   grpc_options.address = absl::GetFlag(FLAGS_listen);
   grpc_options.reflection = absl::GetFlag(FLAGS_reflection);
   grpc_options.max_message_bytes = absl::GetFlag(FLAGS_max_message_mb) << 20;
+  grpc_options.tls = {absl::GetFlag(FLAGS_tls_cert_file), absl::GetFlag(FLAGS_tls_key_file),
+                      absl::GetFlag(FLAGS_tls_client_ca_file)};
   absl::StatusOr<RunningServer> running = StartGrpcServer(grpc_options, service.get());
   if (!running.ok()) return running.status();
-  Log("listening", absl::StrCat(HostOf(grpc_options.address), ":", running->port));
+  const char* transport = grpc_options.tls.cert.empty()        ? "plaintext"
+                          : grpc_options.tls.client_ca.empty() ? "TLS"
+                                                               : "mTLS";
+  Log("listening", absl::StrCat(HostOf(grpc_options.address), ":", running->port, " ", transport));
   if (!absl::GetFlag(FLAGS_port_file).empty()) {
     const std::string path = absl::GetFlag(FLAGS_port_file);
     std::ofstream(path + ".tmp") << running->port << "\n";

@@ -45,7 +45,7 @@ def free_port():
 
 
 class Server:
-    def __init__(self, args, workdir, *extra):
+    def __init__(self, args, workdir, *extra, client_flags=()):
         self.port_file = os.path.join(workdir, f"port.{os.getpid()}.{time.monotonic_ns()}")
         self.log_path = self.port_file + ".log"
         self.log = open(self.log_path, "w")
@@ -61,7 +61,8 @@ class Server:
                 fail("vts-server did not start listening")
             time.sleep(0.05)
         self.address = "127.0.0.1:" + open(self.port_file).read().strip()
-        run([args.health_bin, "--server", self.address, "--wait_s", "30"], timeout=60)
+        run([args.health_bin, "--server", self.address, "--wait_s", "30", *client_flags],
+            timeout=60)
 
     def kill(self):
         if self.proc.poll() is None:
@@ -444,10 +445,71 @@ def scenario_hostile(args, workdir):
     print("hostile ids: escaped, short replies and log lines; longest line", longest)
 
 
+def make_certificates(workdir):
+    """A throwaway CA, a server certificate for 127.0.0.1 and a client certificate, with the
+    openssl CLI; returns their paths."""
+    d = os.path.join(workdir, "pki")
+    os.makedirs(d)
+    p = {name: os.path.join(d, name) for name in
+         ["ca.key", "ca.pem", "server.key", "server.csr", "server.pem", "client.key",
+          "client.csr", "client.pem", "other_ca.key", "other_ca.pem", "server.ext"]}
+    with open(p["server.ext"], "w") as f:
+        f.write("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
+    for ca in ["ca", "other_ca"]:
+        run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1",
+             "-subj", f"/CN=vts test {ca}", "-keyout", p[ca + ".key"], "-out", p[ca + ".pem"]])
+    for who, ext in [("server", ["-extfile", p["server.ext"]]), ("client", [])]:
+        run(["openssl", "req", "-newkey", "rsa:2048", "-nodes", "-subj", f"/CN=vts {who}",
+             "-keyout", p[who + ".key"], "-out", p[who + ".csr"]])
+        run(["openssl", "x509", "-req", "-in", p[who + ".csr"], "-CA", p["ca.pem"],
+             "-CAkey", p["ca.key"], "-CAcreateserial", "-days", "1", "-out", p[who + ".pem"],
+             *ext])
+    return p
+
+
+def expect_refused(cmd, what):
+    print("+", " ".join(cmd), flush=True)
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=60 * TIMEOUT_SCALE)
+    print(done.stdout, flush=True)
+    if done.returncode == 0:
+        fail(f"{what} was served")
+
+
+def scenario_tls(args, workdir):
+    """TLS, then mTLS: a client that trusts the CA is served; a plaintext client, a client that
+    trusts another CA and (mTLS) a client without a certificate are refused."""
+    pki = make_certificates(workdir)
+    trusting = ["--tls_ca_file", pki["ca.pem"]]
+    with_cert = trusting + ["--tls_cert_file", pki["client.pem"], "--tls_key_file", pki["client.key"]]
+    server_tls = ["--tls_cert_file", pki["server.pem"], "--tls_key_file", pki["server.key"]]
+    health = lambda server, *flags: [args.health_bin, "--server", server.address, "--timeout_s",
+                                     "5", *flags]
+
+    server = Server(args, workdir, "--log_requests=false", *server_tls, client_flags=trusting)
+    expect_refused(health(server), "a plaintext client of a TLS server")
+    expect_refused(health(server, "--tls_ca_file", pki["other_ca.pem"]),
+                   "a client that does not trust the server's CA")
+    out = os.path.join(workdir, "tls_load.json")
+    run([args.loadgen_bin, "--server", server.address, "--concurrency", "1", "--warmup_s", "0",
+         "--measure_s", "0.5", "--json", out, *trusting])
+    if json.load(open(out))["rpcs"]["ObserveAndPlan"]["ok"] < 1:
+        fail("no successful ObserveAndPlan over TLS")
+    server.stop()
+
+    server = Server(args, workdir, "--log_requests=false", *server_tls, "--tls_client_ca_file",
+                    pki["ca.pem"], client_flags=with_cert)
+    expect_refused(health(server, *trusting), "an mTLS client without a certificate")
+    expect_refused(health(server), "a plaintext client of an mTLS server")
+    run(health(server, *with_cert))
+    if "mTLS" not in server.stop():
+        fail("the server log does not say it listens with mTLS")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
-                                             "metrics_port", "hostile", "config"])
+                                             "metrics_port", "hostile", "config", "tls"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
