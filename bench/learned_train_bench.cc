@@ -12,17 +12,17 @@ namespace {
 
 void BM_TrainStep(benchmark::State& state) {
   FloorTrainOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / "vts_train_bench").string();
+  o.loop.out_dir = (std::filesystem::temp_directory_path() / "vts_train_bench").string();
   o.zp_steps = o.g_steps = 20;
-  o.progress = false;
-  o.checkpoint_every = 0;
-  o.threads = static_cast<int>(state.range(0));
+  o.loop.progress = false;
+  o.loop.checkpoint_every = 0;
+  o.loop.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     auto r = TrainFloorModels(o);
     if (!r.ok()) return state.SkipWithError(std::string(r.status().message()).c_str());
     state.SetIterationTime(r->wall_seconds / o.zp_steps);
   }
-  std::filesystem::remove_all(o.out_dir);
+  std::filesystem::remove_all(o.loop.out_dir);
 }
 BENCHMARK(BM_TrainStep)->Arg(1)->Arg(2)->UseManualTime()->Iterations(2)->Unit(benchmark::kMillisecond);
 

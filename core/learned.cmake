@@ -24,6 +24,8 @@ if(Torch_FOUND)
     training/floor_data.cc
     training/floor_nets.cc
     training/floor_trainer.cc
+    training/torch_runtime.cc
+    training/train_loop.cc
   )
   target_link_libraries(vts_training PUBLIC vts_models ${TORCH_LIBRARIES} PRIVATE vts_warnings)
   target_compile_definitions(vts_training PRIVATE VTS_GIT_VERSION="${VTS_GIT_VERSION}")
@@ -32,7 +34,8 @@ if(Torch_FOUND)
   add_library(vts_torch ALIAS vts_training)
 
   add_executable(vts-train ${PROJECT_SOURCE_DIR}/tools/vts_train.cc)
-  target_link_libraries(vts-train PRIVATE vts_training vts_quick_eval vts_warnings)
+  target_link_libraries(vts-train PRIVATE vts_training vts_quick_eval vts_warnings absl::flags
+                        absl::flags_parse absl::flags_usage)
   target_compile_options(vts-train PRIVATE -Wno-pedantic)
 else()
   message(STATUS "LibTorch not found or VTS_WITH_TORCH off: vts_training and vts-train are not built")

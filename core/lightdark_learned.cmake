@@ -8,6 +8,5 @@ if(TARGET vts_training)
     training/lightdark_data.cc
     training/lightdark_nets.cc
     training/lightdark_trainer.cc
-    training/lightdark_train_cli.cc
   )
 endif()

@@ -1,156 +1,247 @@
 // File: vts_train.cc
 // vts-train: offline training of the learned observation models into a model bundle.
-//   vts-train --domain floor --out models/floor/v1 --seed 1 [--steps N] [--resume] ...
-//   vts-train --eval-only --model models/floor/v1 [--eval-episodes 100] [--rule ratio|reference]
-// After training, --eval-episodes N runs N seeded episodes with the new bundle (quick_eval.h).
-// Run with --help for every flag.
+//   vts-train --domain floor --out models/floor/v2 [--steps N] [--stop_after N] [--resume] ...
+//   vts-train --domain lightdark --out models/lightdark/v4 [--arch reference] ...
+//   vts-train --eval_only --model models/floor/v1 [--eval_episodes 100] [--rule ratio|reference]
+// After a Floor training, --eval_episodes N runs N seeded episodes with the new bundle
+// (core/training/quick_eval.h). Flags that apply to one domain are refused for the other.
 #include <cstdio>
-#include <cstdlib>
-#include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "absl/strings/numbers.h"
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "core/models/model_loader.h"
 #include "core/training/floor_trainer.h"
-#include "core/training/lightdark_train_cli.h"
+#include "core/training/lightdark_trainer.h"
 #include "core/training/quick_eval.h"
+#include "core/training/torch_runtime.h"
+#include "core/util/status_macros.h"
 
+ABSL_FLAG(std::string, domain, "floor", "floor or lightdark");
+ABSL_FLAG(std::string, out, "", "bundle folder to write, e.g. models/floor/v2 (required to train)");
+ABSL_FLAG(uint64_t, seed, 1, "random seed: same seed, same weights");
+ABSL_FLAG(std::optional<int>, steps, std::nullopt,
+          "Z/P steps; G gets as many (floor) or two thirds as many (lightdark). Defaults: floor "
+          "4000 + 4000 interleaved, lightdark 3000 + 2000 after each other");
+ABSL_FLAG(std::optional<int>, zp_steps, std::nullopt, "Z/P steps (overrides --steps)");
+ABSL_FLAG(std::optional<int>, g_steps, std::nullopt, "G steps (overrides --steps)");
+ABSL_FLAG(int, batch, 64, "true pairs per Z/P step");
+ABSL_FLAG(int, particles, 16, "K perturbed particles (and proposals) per pair");
+ABSL_FLAG(double, zp_lr, 1e-3, "Adam learning rate of Z and P");
+ABSL_FLAG(double, g_lr, 1e-3, "Adam learning rate of G");
+ABSL_FLAG(double, g_beta, 1.0, "weight of G's KL term");
+ABSL_FLAG(double, uniform_negatives, 1.0,
+          "uniform negatives for Z (docs/method.md §5): floor 1 adds a uniform set, 0 keeps the "
+          "spec's two sets; lightdark: the share of perturbed negatives moved to uniform free "
+          "states (the spec's objective: 0 with --proposal_negatives 0.5)");
+ABSL_FLAG(std::optional<double>, proposal_negatives, std::nullopt,
+          "lightdark: weight of P's proposals among Z's negatives (default 0)");
+ABSL_FLAG(std::optional<double>, wrong_heading, std::nullopt,
+          "lightdark: share of negatives given a wrong heading (default 0.25)");
+ABSL_FLAG(std::optional<int>, pool, std::nullopt,
+          "lightdark: pre-rendered clean images (default 16384)");
+ABSL_FLAG(std::optional<int>, refresh, std::nullopt,
+          "lightdark: pool entries re-rendered per step (default 16)");
+ABSL_FLAG(std::optional<std::string>, arch, std::nullopt,
+          "lightdark: network sizes, slim (default) or reference (the spec's GPU sizes)");
+ABSL_FLAG(std::optional<int>, width, std::nullopt,
+          "floor: hidden width of every net (default 256, the spec's)");
+ABSL_FLAG(std::optional<int>, z_joint_width, std::nullopt,
+          "floor: hidden width of Z's joint head only (the planner's hot loop)");
+ABSL_FLAG(int, threads, 1, "torch intra-op threads (2 measured 5x slower on 2 cores)");
+ABSL_FLAG(int, checkpoint_every, 1000,
+          "steps between checkpoints and bundle snapshots (0: only at the end)");
+ABSL_FLAG(int, log_every, 10, "steps between train_log.csv rows");
+ABSL_FLAG(int, stop_after, 0,
+          "stop (checkpoint + bundle) after this global step; continue later with --resume");
+ABSL_FLAG(bool, resume, false,
+          "continue exactly from OUT/checkpoint (same options required; fresh if there is none)");
+ABSL_FLAG(bool, progress, true, "progress bar on stderr (when it is a terminal)");
+ABSL_FLAG(bool, eval_only, false, "evaluate --model instead of training (floor)");
+ABSL_FLAG(std::string, model, "", "with --eval_only: a Floor bundle folder, or \"oracle\"");
+ABSL_FLAG(std::optional<int>, eval_episodes, std::nullopt,
+          "floor: seeded episodes to run with the bundle after training (with --eval_only: 50 "
+          "unless set)");
+ABSL_FLAG(int, eval_threads, 1, "episodes run in parallel by the evaluation");
+ABSL_FLAG(uint64_t, eval_seed, 1, "seed of the evaluation episodes");
+ABSL_FLAG(std::string, rule, "ratio", "likelihood rule of the evaluation: ratio or reference");
+
+namespace vts::training {
 namespace {
 
-constexpr char kUsage[] = R"(usage: vts-train --domain floor --out DIR [flags]
-  --seed S              random seed (default 1)
-  --steps N             Z/P and G steps (sets both; default 4000)
-  --zp-steps N, --g-steps N
-  --batch B             true pairs per Z/P step (64)      --particles K   per pair (16)
-  --zp-lr X (1e-3)      --g-lr X (1e-3)                    --g-beta X      KL weight (1)
-  --width W             hidden width of every net (256, the spec's)
-  --z-joint-width W     hidden width of Z's joint head only (the planner's hot loop)
-  --threads T           torch threads (1)                  --checkpoint-every N (1000)
-  --no-uniform-negatives  the spec's two negative sets only (see docs/learned-models.md)
-  --stop-after N        stop after global step N of the schedule (resume later with --resume)
-  --resume              continue from DIR/checkpoint       --quiet         no progress bar
-  --eval-episodes N     after training, run N episodes (0)
-  --eval-only --model DIR   evaluate an existing bundle (or "oracle") instead of training
-  --rule ratio|reference    likelihood rule for evaluation (ratio)
-  --eval-threads T      episodes in parallel (1)           --eval-seed S (1)
-)";
-
-int Fail(const std::string& message) {
-  std::fprintf(stderr, "vts-train: %s\n", message.c_str());
-  return 2;
-}
-
+// A domain-specific flag given for the other domain is a mistake, not something to ignore.
 template <typename T>
-bool Parse(const std::string& s, T& out) {
-  if constexpr (std::is_same_v<T, double>) {
-    return absl::SimpleAtod(s, &out);
-  } else if constexpr (std::is_same_v<T, int>) {
-    return absl::SimpleAtoi(s, &out);
-  } else {
-    return absl::SimpleAtoi(s, &out);
-  }
+absl::Status RefuseFor(const char* domain, const absl::Flag<std::optional<T>>& flag,
+                       const char* name) {
+  if (!absl::GetFlag(flag).has_value()) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat("--", name, " does not apply to --domain ", domain));
 }
 
-int Evaluate(const std::string& model_path, const vts::training::QuickEvalOptions& eval) {
-  auto model = vts::models::LoadObservationModel(model_path, "floor");
-  if (!model.ok()) return Fail(std::string(model.status().ToString()));
-  auto r = vts::training::RunQuickEval(*model, eval);
-  if (!r.ok()) return Fail(std::string(r.status().ToString()));
+TrainLoopOptions LoopFromFlags() {
+  TrainLoopOptions loop;
+  loop.out_dir = absl::GetFlag(FLAGS_out);
+  loop.seed = absl::GetFlag(FLAGS_seed);
+  loop.threads = absl::GetFlag(FLAGS_threads);
+  loop.checkpoint_every = absl::GetFlag(FLAGS_checkpoint_every);
+  loop.log_every = absl::GetFlag(FLAGS_log_every);
+  loop.resume = absl::GetFlag(FLAGS_resume);
+  loop.stop_after = absl::GetFlag(FLAGS_stop_after);
+  loop.progress = absl::GetFlag(FLAGS_progress);
+  return loop;
+}
+
+// The options every domain shares, with the domain's own step rule for --steps.
+template <typename Options>
+void SharedFromFlags(Options& o, int g_steps_per_zp_step_num, int g_steps_per_zp_step_den) {
+  o.loop = LoopFromFlags();
+  if (const std::optional<int> steps = absl::GetFlag(FLAGS_steps)) {
+    o.zp_steps = *steps;
+    o.g_steps = *steps * g_steps_per_zp_step_num / g_steps_per_zp_step_den;
+  }
+  if (const std::optional<int> n = absl::GetFlag(FLAGS_zp_steps)) o.zp_steps = *n;
+  if (const std::optional<int> n = absl::GetFlag(FLAGS_g_steps)) o.g_steps = *n;
+  o.batch = absl::GetFlag(FLAGS_batch);
+  o.particles = absl::GetFlag(FLAGS_particles);
+  o.zp_lr = absl::GetFlag(FLAGS_zp_lr);
+  o.g_lr = absl::GetFlag(FLAGS_g_lr);
+  o.g_beta = absl::GetFlag(FLAGS_g_beta);
+}
+
+absl::StatusOr<FloorTrainOptions> FloorFromFlags() {
+  VTS_RETURN_IF_ERROR(RefuseFor("floor", FLAGS_proposal_negatives, "proposal_negatives"));
+  VTS_RETURN_IF_ERROR(RefuseFor("floor", FLAGS_wrong_heading, "wrong_heading"));
+  VTS_RETURN_IF_ERROR(RefuseFor("floor", FLAGS_pool, "pool"));
+  VTS_RETURN_IF_ERROR(RefuseFor("floor", FLAGS_refresh, "refresh"));
+  VTS_RETURN_IF_ERROR(RefuseFor("floor", FLAGS_arch, "arch"));
+  FloorTrainOptions o;
+  SharedFromFlags(o, 1, 1);
+  const double uniform = absl::GetFlag(FLAGS_uniform_negatives);
+  if (uniform != 0.0 && uniform != 1.0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--uniform_negatives for --domain floor is 0 or 1 (a uniform set or none), not ", uniform));
+  }
+  o.uniform_negatives = uniform == 1.0;
+  if (const std::optional<int> width = absl::GetFlag(FLAGS_width)) {
+    o.arch = models::FloorArchitecture::WithHiddenWidth(*width);
+  }
+  if (const std::optional<int> width = absl::GetFlag(FLAGS_z_joint_width)) {
+    for (size_t i = 1; i + 1 < o.arch.z_joint.size(); ++i) o.arch.z_joint[i] = *width;
+  }
+  return o;
+}
+
+absl::StatusOr<LightDarkTrainOptions> LightDarkFromFlags() {
+  VTS_RETURN_IF_ERROR(RefuseFor("lightdark", FLAGS_width, "width"));
+  VTS_RETURN_IF_ERROR(RefuseFor("lightdark", FLAGS_z_joint_width, "z_joint_width"));
+  if (absl::GetFlag(FLAGS_eval_episodes).has_value()) {
+    return absl::InvalidArgumentError(
+        "--eval_episodes evaluates Floor bundles; evaluate a lightdark bundle with vts-eval");
+  }
+  LightDarkTrainOptions o;
+  SharedFromFlags(o, 2, 3);
+  o.uniform_negatives = absl::GetFlag(FLAGS_uniform_negatives);
+  if (const auto v = absl::GetFlag(FLAGS_proposal_negatives)) o.proposal_negatives = *v;
+  if (const auto v = absl::GetFlag(FLAGS_wrong_heading)) o.wrong_heading = *v;
+  if (const auto v = absl::GetFlag(FLAGS_pool)) o.pool = *v;
+  if (const auto v = absl::GetFlag(FLAGS_refresh)) o.refresh = *v;
+  if (const auto arch = absl::GetFlag(FLAGS_arch)) {
+    if (*arch == "reference") {
+      o.arch = models::LightDarkArchitecture::Reference();
+    } else if (*arch != "slim") {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--arch is slim or reference, not '", arch->substr(0, 40), "'"));
+    }
+  }
+  return o;
+}
+
+absl::Status Evaluate(const std::string& model_path) {
+  QuickEvalOptions eval;
+  eval.episodes = absl::GetFlag(FLAGS_eval_episodes).value_or(eval.episodes);
+  eval.threads = absl::GetFlag(FLAGS_eval_threads);
+  eval.seed = absl::GetFlag(FLAGS_eval_seed);
+  VTS_ASSIGN_OR_RETURN(eval.rule, belief::ParseLikelihoodRule(absl::GetFlag(FLAGS_rule)));
+  VTS_ASSIGN_OR_RETURN(auto model, models::LoadObservationModel(model_path, "floor"));
+  VTS_ASSIGN_OR_RETURN(const QuickEvalResult r, RunQuickEval(model, eval));
   std::printf(
       "eval model=%s rule=%s episodes=%d success=%.3f (%d) steps(success)=%.1f reward=%.1f "
       "decision_ms mean=%.2f p50=%.2f particle_dist=%.3f\n",
-      model_path.c_str(), std::string(vts::belief::LikelihoodRuleName(eval.rule)).c_str(),
-      r->episodes, r->success_rate, r->successes, r->mean_steps_success, r->mean_reward,
-      r->mean_decision_ms, r->p50_decision_ms, r->mean_particle_distance);
-  return 0;
+      model_path.c_str(), std::string(belief::LikelihoodRuleName(eval.rule)).c_str(), r.episodes,
+      r.success_rate, r.successes, r.mean_steps_success, r.mean_reward, r.mean_decision_ms,
+      r.p50_decision_ms, r.mean_particle_distance);
+  return absl::OkStatus();
+}
+
+void PrintResult(const TrainResult& r, const std::string& out) {
+  std::string losses;
+  for (const auto& [name, summary] : r.losses)
+    absl::StrAppend(&losses, " ", name, " ", summary.last);
+  std::printf("trained %d steps in %.1f s:%s -> %s\n", r.steps, r.wall_seconds, losses.c_str(),
+              out.c_str());
+}
+
+absl::Status Main() {
+  if (absl::GetFlag(FLAGS_eval_only)) {
+    if (absl::GetFlag(FLAGS_model).empty()) {
+      return absl::InvalidArgumentError("--eval_only needs --model DIR (or oracle)");
+    }
+    return Evaluate(absl::GetFlag(FLAGS_model));
+  }
+  const std::string blas = TorchBlasInfo();
+  if (!absl::StrContains(blas, "openblas")) {
+    std::fprintf(stderr,
+                 "vts-train: WARNING: LibTorch BLAS is '%s', not OpenBLAS; training will "
+                 "be slow\n",
+                 blas.c_str());
+  }
+  const std::string domain = absl::GetFlag(FLAGS_domain);
+  if (domain == "floor") {
+    VTS_ASSIGN_OR_RETURN(const FloorTrainOptions o, FloorFromFlags());
+    VTS_ASSIGN_OR_RETURN(const TrainResult r, TrainFloorModels(o));
+    PrintResult(r, o.loop.out_dir);
+    if (absl::GetFlag(FLAGS_eval_episodes).has_value()) return Evaluate(o.loop.out_dir);
+    return absl::OkStatus();
+  }
+  if (domain == "lightdark") {
+    VTS_ASSIGN_OR_RETURN(const LightDarkTrainOptions o, LightDarkFromFlags());
+    VTS_ASSIGN_OR_RETURN(const TrainResult r, TrainLightDarkModels(o));
+    PrintResult(r, o.loop.out_dir);
+    return absl::OkStatus();
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("--domain is floor or lightdark, not '", domain.substr(0, 40), "'"));
 }
 
 }  // namespace
+}  // namespace vts::training
 
 int main(int argc, char** argv) {
-  if (vts::training::IsLightDarkTrainCommand(argc, argv)) {
-    return vts::training::LightDarkTrainMain(argc, argv);
+  // --help lists this file's flags (abseil's default looks for a file named like the binary,
+  // vts-train, which the hyphen prevents).
+  absl::FlagsUsageConfig usage;
+  usage.contains_help_flags = [](absl::string_view file) {
+    return absl::StrContains(file, "vts_train");
+  };
+  usage.contains_helpshort_flags = usage.contains_help_flags;
+  absl::SetFlagsUsageConfig(usage);
+  absl::SetProgramUsageMessage("offline training of learned observation models into a bundle");
+  const std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
+  if (rest.size() > 1) {
+    std::fprintf(stderr, "vts-train: unexpected argument '%s'\n", rest[1]);
+    return 2;
   }
-  vts::training::FloorTrainOptions o;
-  vts::training::QuickEvalOptions eval;
-  std::string domain = "floor", model_path;
-  bool eval_only = false;
-  int width = 0, z_joint_width = 0;
-  std::map<std::string, std::string> values;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (arg.rfind("--", 0) != 0) return Fail("unexpected argument " + arg);
-    arg = arg.substr(2);
-    if (arg == "resume") { o.resume = true; continue; }
-    if (arg == "quiet") { o.progress = false; continue; }
-    if (arg == "eval-only") { eval_only = true; continue; }
-    if (arg == "no-uniform-negatives") { o.uniform_negatives = false; continue; }
-    std::string value;
-    if (const size_t eq = arg.find('='); eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-    } else if (i + 1 < argc) {
-      value = argv[++i];
-    } else {
-      return Fail("flag --" + arg + " needs a value");
-    }
-    bool ok = true;
-    if (arg == "domain") domain = value;
-    else if (arg == "out") o.out_dir = value;
-    else if (arg == "model") model_path = value;
-    else if (arg == "seed") ok = absl::SimpleAtoi(value, &o.seed);
-    else if (arg == "steps") { ok = Parse(value, o.zp_steps); o.g_steps = o.zp_steps; }
-    else if (arg == "zp-steps") ok = Parse(value, o.zp_steps);
-    else if (arg == "g-steps") ok = Parse(value, o.g_steps);
-    else if (arg == "batch") ok = Parse(value, o.batch);
-    else if (arg == "particles") ok = Parse(value, o.particles);
-    else if (arg == "zp-lr") ok = Parse(value, o.zp_lr);
-    else if (arg == "g-lr") ok = Parse(value, o.g_lr);
-    else if (arg == "g-beta") ok = Parse(value, o.g_beta);
-    else if (arg == "width") ok = Parse(value, width);
-    else if (arg == "z-joint-width") ok = Parse(value, z_joint_width);
-    else if (arg == "threads") ok = Parse(value, o.threads);
-    else if (arg == "checkpoint-every") ok = Parse(value, o.checkpoint_every);
-    else if (arg == "stop-after") ok = Parse(value, o.stop_after);
-    else if (arg == "eval-episodes") ok = Parse(value, eval.episodes);
-    else if (arg == "eval-threads") ok = Parse(value, eval.threads);
-    else if (arg == "eval-seed") ok = absl::SimpleAtoi(value, &eval.seed);
-    else if (arg == "rule") {
-      auto rule = vts::belief::ParseLikelihoodRule(value);
-      if (!rule.ok()) return Fail(std::string(rule.status().message()));
-      eval.rule = *rule;
-    } else {
-      return Fail("unknown flag --" + arg + " (see --help)");
-    }
-    if (!ok) return Fail("bad value '" + value + "' for --" + arg);
-  }
-  if (domain != "floor") return Fail("only --domain floor is supported so far");
-  if (eval_only) {
-    if (model_path.empty()) return Fail("--eval-only needs --model DIR");
-    return Evaluate(model_path, eval);
-  }
-  if (width > 0) o.arch = vts::models::FloorArchitecture::WithHiddenWidth(width);
-  if (z_joint_width > 0) {
-    for (size_t i = 1; i + 1 < o.arch.z_joint.size(); ++i) o.arch.z_joint[i] = z_joint_width;
-  }
-  const std::string blas = vts::training::TorchBlasInfo();
-  if (blas.find("openblas") == std::string::npos) {
-    std::fprintf(stderr, "vts-train: WARNING: LibTorch BLAS is '%s', not OpenBLAS; training will "
-                 "be slow\n", blas.c_str());
-  }
-  auto r = vts::training::TrainFloorModels(o);
-  if (!r.ok()) return Fail(std::string(r.status().ToString()));
-  std::printf("trained %d steps in %.1f s: P %.4f Z %.4f G %.4f (nll %.4f kl %.4f) -> %s\n",
-              r->steps, r->wall_seconds, r->p_loss, r->z_loss, r->g_loss, r->g_nll, r->g_kl,
-              o.out_dir.c_str());
-  if (eval.episodes > 0 && std::string(argv[0]).size() > 0) {
-    bool asked = false;
-    for (int i = 1; i < argc; ++i) asked |= std::string(argv[i]).rfind("--eval-episodes", 0) == 0;
-    if (asked) return Evaluate(o.out_dir, eval);
+  const absl::Status st = vts::training::Main();
+  if (!st.ok()) {
+    std::fprintf(stderr, "vts-train: %s\n", st.ToString().c_str());
+    return 2;
   }
   return 0;
 }

@@ -3,29 +3,24 @@
 // fool Z; Z against uniform free states by default, or the spec's negatives — perturbed particles,
 // σ 0.1 in the dark and 0.01 in the light, each paired with its own sample's observation, and P's
 // proposals; noise curriculum 0/10/20/40% by quarters) and, afterwards on the frozen encoder, G (a
-// CVAE over the encoder feature on 40% noise). Deterministic under the seed; writes the bundle,
-// train_log.csv, loadable bundle snapshots (checkpoint/bundle_<step>) and a resumable checkpoint
-// (checkpoint/state.json + modules and optimizers) into out_dir. A run stopped and resumed writes
-// the same weights bit for bit as one run straight through.
+// CVAE over the encoder feature on 40% noise). The loop around the steps (checkpoints, exact
+// resume, manifest, log) is train_loop.h's.
 #pragma once
-
-#include <cstdint>
-#include <string>
 
 #include "absl/status/statusor.h"
 #include "core/models/lightdark_model.h"
+#include "core/training/train_loop.h"
 
 namespace vts::training {
 
 struct LightDarkTrainOptions {
-  std::string out_dir;           // the bundle folder (models/lightdark/<version>)
-  uint64_t seed = 1;
-  int zp_steps = 3000;           // Z/P adversarial steps
-  int g_steps = 2000;            // G steps, after Z/P
-  int batch = 64;                // true pairs per Z/P step
-  int particles = 16;            // K perturbed particles (and proposals) per pair
+  TrainLoopOptions loop;  // out_dir: models/lightdark/<version>
+  int zp_steps = 3000;    // Z/P adversarial steps
+  int g_steps = 2000;     // G steps, after Z/P
+  int batch = 64;         // true pairs per Z/P step
+  int particles = 16;     // K perturbed particles (and proposals) per pair
   double sigma_dark = 0.1, sigma_light = 0.01;
-  double wrong_heading = 0.25;   // share of perturbed particles also given a wrong heading
+  double wrong_heading = 0.25;  // share of perturbed particles also given a wrong heading
   // Z's negatives. The spec's objective is uniform_negatives = 0, proposal_negatives = 0.5: half
   // perturbed particles (σ around the truth), half P's detached proposals. Both sit where the
   // truth is, so Z learns log p(s|o) − log q(s|o) with q peaked at the truth: a flat likelihood.
@@ -40,29 +35,15 @@ struct LightDarkTrainOptions {
   double zp_lr = 1e-3;
   double g_lr = 1e-3;
   double g_beta = 1.0;
-  int g_states = 32;             // G batch: states × noisy observations per state
+  int g_states = 32;  // G batch: states × noisy observations per state
   int g_obs_per_state = 4;
-  int pool = 16384;              // pre-rendered clean images
-  int refresh = 16;              // pool entries re-rendered per step
-  int checkpoint_every = 1000;   // bundle snapshots and resume checkpoints (0: only at the end)
-  int log_every = 10;
-  int threads = 1;
-  bool resume = false;           // continue from out_dir/checkpoint (fresh start if there is none)
-  int stop_after = 0;            // > 0: stop (checkpoint + bundle) after this global step
-  bool progress = true;
+  int pool = 16384;  // pre-rendered clean images
+  int refresh = 16;  // pool entries re-rendered per step
   models::LightDarkArchitecture arch;
 };
 
-struct LightDarkTrainResult {
-  int steps = 0;
-  double wall_seconds = 0;
-  // Means over the last / first 100 steps of each phase.
-  double p_loss = 0, z_loss = 0, heading_loss = 0, g_loss = 0, g_nll = 0, g_kl = 0;
-  double first_p_loss = 0, first_z_loss = 0, first_heading_loss = 0, first_g_loss = 0;
-};
-
-// INVALID_ARGUMENT for bad options or a checkpoint trained with other options, DATA_LOSS for a
-// corrupt checkpoint, INTERNAL for torch or file errors.
-absl::StatusOr<LightDarkTrainResult> TrainLightDarkModels(const LightDarkTrainOptions& options);
+// The losses TrainResult reports: p_loss, z_loss, heading_loss (the Z/P phase), g_loss, g_nll,
+// g_kl (the G phase). Errors as RunTraining's.
+absl::StatusOr<TrainResult> TrainLightDarkModels(const LightDarkTrainOptions& options);
 
 }  // namespace vts::training

@@ -1,12 +1,15 @@
 // Tests for TrainFloorModels: a short run lowers the Z/P and G losses and writes a loadable
 // bundle, the CSV log and a checkpoint; the same seed gives the same weights; --resume continues
-// from the checkpoint to the same result as an uninterrupted run.
+// from the checkpoint to the same weights, summaries and log as an uninterrupted run, and refuses a
+// checkpoint trained with other options.
 #include "core/training/floor_trainer.h"
+
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
+#include <string>
+#include <vector>
 
 #include "core/domain/floor_positioning.h"
 #include "core/models/model_loader.h"
@@ -21,13 +24,13 @@ using ::vts::testing::IsOk;
 
 FloorTrainOptions SmallRun(const std::string& name, int steps) {
   FloorTrainOptions o;
-  o.out_dir = (fs::path(::testing::TempDir()) / ("trainer_test_" + name)).string();
-  fs::remove_all(o.out_dir);
+  o.loop.out_dir = (fs::path(::testing::TempDir()) / ("trainer_test_" + name)).string();
+  fs::remove_all(o.loop.out_dir);
   o.zp_steps = o.g_steps = steps;
   o.arch = models::FloorArchitecture::WithHiddenWidth(64);
   o.particles = 8;
-  o.progress = false;
-  o.checkpoint_every = 0;
+  o.loop.progress = false;
+  o.loop.checkpoint_every = 0;
   return o;
 }
 
@@ -42,10 +45,10 @@ TEST(FloorTrainerTest, ShortRunLowersLossesAndWritesBundle) {
   ASSERT_THAT(r, IsOk());
   EXPECT_EQ(r->steps, 400);
   // Z and P play an adversarial game, so their losses need not fall; G's must, far.
-  EXPECT_LT(r->g_loss, r->first_g_loss - 1.0);
-  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "train_log.csv"));
-  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "checkpoint" / "state.json"));
-  auto model = models::LoadObservationModel(o.out_dir, "floor");
+  EXPECT_LT(r->Last("g_loss"), r->First("g_loss") - 1.0);
+  EXPECT_TRUE(fs::exists(fs::path(o.loop.out_dir) / "train_log.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(o.loop.out_dir) / "checkpoint" / "state.json"));
+  auto model = models::LoadObservationModel(o.loop.out_dir, "floor");
   ASSERT_THAT(model, IsOk());
   EXPECT_TRUE((*model)->specs().learned);
   // Z has learned something: the true state outscores a random one far more often than chance.
@@ -66,25 +69,66 @@ TEST(FloorTrainerTest, ShortRunLowersLossesAndWritesBundle) {
   EXPECT_GT(wins, kTrials * 8 / 10);
 }
 
+std::vector<std::string> LoggedSteps(const FloorTrainOptions& o) {
+  std::ifstream in(fs::path(o.loop.out_dir) / "train_log.csv");
+  std::vector<std::string> steps;
+  for (std::string line; std::getline(in, line);) steps.push_back(line.substr(0, line.find(',')));
+  return steps;
+}
+
 TEST(FloorTrainerTest, DeterministicAndResumable) {
   FloorTrainOptions a = SmallRun("full", 40);
-  ASSERT_THAT(TrainFloorModels(a), IsOk());
+  auto straight = TrainFloorModels(a);
+  ASSERT_THAT(straight, IsOk());
   FloorTrainOptions b = SmallRun("again", 40);
   ASSERT_THAT(TrainFloorModels(b), IsOk());
-  EXPECT_EQ(ReadAll(fs::path(a.out_dir) / "weights.bin"), ReadAll(fs::path(b.out_dir) / "weights.bin"));
+  EXPECT_EQ(ReadAll(fs::path(a.loop.out_dir) / "weights.bin"),
+            ReadAll(fs::path(b.loop.out_dir) / "weights.bin"));
 
   FloorTrainOptions c = SmallRun("resumed", 40);
-  c.stop_after = 20;
+  c.loop.stop_after = 20;
+  c.loop.checkpoint_every = 15;
   ASSERT_THAT(TrainFloorModels(c), IsOk());
-  c.stop_after = 0;
-  c.resume = true;
-  ASSERT_THAT(TrainFloorModels(c), IsOk());
-  EXPECT_EQ(ReadAll(fs::path(a.out_dir) / "weights.bin"), ReadAll(fs::path(c.out_dir) / "weights.bin"));
+  c.loop.stop_after = 0;
+  c.loop.resume = true;
+  auto resumed = TrainFloorModels(c);
+  ASSERT_THAT(resumed, IsOk());
+  EXPECT_EQ(ReadAll(fs::path(a.loop.out_dir) / "weights.bin"),
+            ReadAll(fs::path(c.loop.out_dir) / "weights.bin"));
+  // The loss history travels with the checkpoint: the summaries cover the whole run.
+  for (const char* loss : {"p_loss", "z_loss", "g_loss", "g_nll", "g_kl"}) {
+    EXPECT_EQ(resumed->First(loss), straight->First(loss)) << loss;
+    EXPECT_EQ(resumed->Last(loss), straight->Last(loss)) << loss;
+  }
+  EXPECT_EQ(LoggedSteps(c), LoggedSteps(a));
+  EXPECT_TRUE(fs::exists(fs::path(c.loop.out_dir) / "checkpoint" / "bundle_30" / "manifest.json"));
+}
+
+TEST(FloorTrainerTest, ResumeRefusesOtherOptions) {
+  FloorTrainOptions o = SmallRun("resume_other", 20);
+  o.loop.stop_after = 10;
+  ASSERT_THAT(TrainFloorModels(o), IsOk());
+  o.loop.stop_after = 0;
+  o.loop.resume = true;
+  FloorTrainOptions other = o;
+  other.perturb_sigma = 0.02;
+  absl::Status st = TrainFloorModels(other).status();
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_NE(st.message().find("perturb_sigma"), std::string::npos) << st;
+  other = o;
+  other.arch = models::FloorArchitecture::WithHiddenWidth(32);
+  st = TrainFloorModels(other).status();
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_NE(st.message().find("architecture"), std::string::npos) << st;
+  // The refused attempts leave the checkpoint usable.
+  auto r = TrainFloorModels(o);
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->steps, 20);
 }
 
 TEST(FloorTrainerTest, RejectsBadOptions) {
   FloorTrainOptions o = SmallRun("bad", 10);
-  o.out_dir.clear();
+  o.loop.out_dir.clear();
   EXPECT_FALSE(TrainFloorModels(o).ok());
   o = SmallRun("bad", 10);
   o.zp_lr = -1;

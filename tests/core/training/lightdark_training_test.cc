@@ -26,24 +26,24 @@ namespace fs = std::filesystem;
 
 LightDarkTrainOptions SmallOptions(const std::string& name) {
   LightDarkTrainOptions o;
-  o.out_dir = (fs::path(testing::TempDir()) / name).string();
+  o.loop.out_dir = (fs::path(testing::TempDir()) / name).string();
   o.pool = 512;
   o.refresh = 4;
   o.batch = 32;
   o.particles = 8;
-  o.checkpoint_every = 0;
-  o.progress = false;
+  o.loop.checkpoint_every = 0;
+  o.loop.progress = false;
   return o;
 }
 
 models::TensorMap Weights(const LightDarkTrainOptions& o) {
-  auto w = models::ReadWeights((fs::path(o.out_dir) / models::kWeightsFile).string());
+  auto w = models::ReadWeights((fs::path(o.loop.out_dir) / models::kWeightsFile).string());
   EXPECT_TRUE(w.ok()) << w.status();
   return w.ok() ? *w : models::TensorMap();
 }
 
 std::vector<std::string> LoggedSteps(const LightDarkTrainOptions& o) {
-  std::ifstream in(fs::path(o.out_dir) / "train_log.csv");
+  std::ifstream in(fs::path(o.loop.out_dir) / "train_log.csv");
   std::vector<std::string> steps;
   for (std::string line; std::getline(in, line);) steps.push_back(line.substr(0, line.find(',')));
   return steps;
@@ -98,11 +98,11 @@ TEST(LightDarkTrainingTest, ShortRunLowersLossesAndWritesALoadableBundle) {
   auto r = TrainLightDarkModels(o);
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->steps, 300);
-  EXPECT_LT(r->heading_loss, r->first_heading_loss);
-  EXPECT_LT(r->g_loss, r->first_g_loss);
-  EXPECT_TRUE(std::isfinite(r->z_loss) && std::isfinite(r->p_loss));
-  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "train_log.csv"));
-  auto model = models::LoadObservationModel(o.out_dir, "lightdark");
+  EXPECT_LT(r->Last("heading_loss"), r->First("heading_loss"));
+  EXPECT_LT(r->Last("g_loss"), r->First("g_loss"));
+  EXPECT_TRUE(std::isfinite(r->Last("z_loss")) && std::isfinite(r->Last("p_loss")));
+  EXPECT_TRUE(fs::exists(fs::path(o.loop.out_dir) / "train_log.csv"));
+  auto model = models::LoadObservationModel(o.loop.out_dir, "lightdark");
   ASSERT_TRUE(model.ok()) << model.status();
   EXPECT_TRUE((*model)->specs().learned);
 }
@@ -114,7 +114,7 @@ TEST(LightDarkTrainingTest, SameSeedSameWeights) {
     o.zp_steps = 12;
     o.g_steps = 8;
     ASSERT_TRUE(TrainLightDarkModels(o).ok());
-    auto w = models::ReadWeights((fs::path(o.out_dir) / models::kWeightsFile).string());
+    auto w = models::ReadWeights((fs::path(o.loop.out_dir) / models::kWeightsFile).string());
     ASSERT_TRUE(w.ok());
     weights[run] = *w;
   }
@@ -126,7 +126,7 @@ TEST(LightDarkTrainingTest, StoppedAndResumedRunWritesTheSameWeights) {
   LightDarkTrainOptions straight = SmallOptions("straight");
   straight.zp_steps = 12;
   straight.g_steps = 8;
-  straight.log_every = 5;
+  straight.loop.log_every = 5;
   auto expected = TrainLightDarkModels(straight);
   ASSERT_TRUE(expected.ok()) << expected.status();
   const models::TensorMap want = Weights(straight);
@@ -135,28 +135,28 @@ TEST(LightDarkTrainingTest, StoppedAndResumedRunWritesTheSameWeights) {
     LightDarkTrainOptions o = SmallOptions(absl::StrCat("resumed_", stop));
     o.zp_steps = 12;
     o.g_steps = 8;
-    o.log_every = 5;
-    o.checkpoint_every = 4;
-    o.stop_after = stop;
+    o.loop.log_every = 5;
+    o.loop.checkpoint_every = 4;
+    o.loop.stop_after = stop;
     auto first = TrainLightDarkModels(o);
     ASSERT_TRUE(first.ok()) << first.status();
     EXPECT_EQ(first->steps, stop);
-    o.stop_after = 0;
-    o.resume = true;
+    o.loop.stop_after = 0;
+    o.loop.resume = true;
     auto r = TrainLightDarkModels(o);
     ASSERT_TRUE(r.ok()) << r.status();
     EXPECT_EQ(r->steps, 20);
     EXPECT_GE(r->wall_seconds, first->wall_seconds);
-    EXPECT_EQ(r->p_loss, expected->p_loss);
-    EXPECT_EQ(r->first_p_loss, expected->first_p_loss);
-    EXPECT_EQ(r->g_loss, expected->g_loss);
+    EXPECT_EQ(r->Last("p_loss"), expected->Last("p_loss"));
+    EXPECT_EQ(r->First("p_loss"), expected->First("p_loss"));
+    EXPECT_EQ(r->Last("g_loss"), expected->Last("g_loss"));
     const models::TensorMap got = Weights(o);
     ASSERT_EQ(got.size(), want.size());
     for (const auto& [name, t] : want) EXPECT_EQ(t.data, got.at(name).data) << name;
     EXPECT_EQ(LoggedSteps(o), LoggedSteps(straight));
     // The resumed part keeps writing the snapshots.
     const std::string next = absl::StrCat("bundle_", (stop / 4 + 1) * 4);
-    EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "checkpoint" / next / "manifest.json")) << next;
+    EXPECT_TRUE(fs::exists(fs::path(o.loop.out_dir) / "checkpoint" / next / "manifest.json")) << next;
   }
 }
 
@@ -164,17 +164,17 @@ TEST(LightDarkTrainingTest, ResumeRefusesOtherOptions) {
   LightDarkTrainOptions o = SmallOptions("resume_other");
   o.zp_steps = 12;
   o.g_steps = 8;
-  o.stop_after = 5;
+  o.loop.stop_after = 5;
   ASSERT_TRUE(TrainLightDarkModels(o).ok());
-  o.stop_after = 0;
-  o.resume = true;
+  o.loop.stop_after = 0;
+  o.loop.resume = true;
   LightDarkTrainOptions other_batch = o;
   other_batch.batch = 16;
   absl::Status st = TrainLightDarkModels(other_batch).status();
   EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
   EXPECT_NE(st.message().find("batch"), std::string::npos) << st;
   LightDarkTrainOptions other_seed = o;
-  other_seed.seed = 2;
+  other_seed.loop.seed = 2;
   st = TrainLightDarkModels(other_seed).status();
   EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
   EXPECT_NE(st.message().find("seed"), std::string::npos) << st;
@@ -195,12 +195,12 @@ TEST(LightDarkTrainingTest, RejectsBadOptions) {
   o.proposal_negatives = 1.5;
   absl::Status st = TrainLightDarkModels(o).status();
   EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(st.message().find("--proposal-negatives"), std::string::npos) << st;
+  EXPECT_NE(st.message().find("--proposal_negatives"), std::string::npos) << st;
   o = SmallOptions("bad4");
   o.uniform_negatives = -0.1;
   st = TrainLightDarkModels(o).status();
-  EXPECT_NE(st.message().find("--uniform-negatives"), std::string::npos) << st;
-  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "manifest.json"));
+  EXPECT_NE(st.message().find("--uniform_negatives"), std::string::npos) << st;
+  EXPECT_FALSE(fs::exists(fs::path(o.loop.out_dir) / "manifest.json"));
 }
 
 }  // namespace
