@@ -13,6 +13,7 @@ target_link_libraries(vts_service_convert
 
 add_library(vts_server
   command_line.cc
+  auth.cc
   grpc_server.cc
   log.cc
   metrics.cc

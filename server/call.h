@@ -37,6 +37,9 @@ class Call final : public grpc::ServerUnaryReactor {
 
   const std::atomic<bool>* cancelled() const { return &cancelled_; }
   void set_session(std::string id) { session_ = std::move(id); }
+  // The authenticated tenant (server/auth.h); empty when the server takes no tokens.
+  const std::string& tenant() const { return tenant_; }
+  void set_tenant(std::string tenant) { tenant_ = std::move(tenant); }
 
   // Finishes the RPC with `status` (mapped through status_convert.h). Call exactly once.
   void Done(const absl::Status& status) {
@@ -48,11 +51,15 @@ class Call final : public grpc::ServerUnaryReactor {
       const auto micros = static_cast<int64_t>(seconds * 1e6);
       const char* code = StatusCodeName(wire.error_code());
       if (wire.ok()) {
-        LogLine(LogLevel::kInfo,
-                {{"rpc", method_}, {"session", session_}, {"code", code}, {"us", micros}});
+        LogLine(LogLevel::kInfo, {{"rpc", method_},
+                                  {"session", session_},
+                                  {"tenant", tenant_},
+                                  {"code", code},
+                                  {"us", micros}});
       } else {
         LogLine(LogLevel::kWarning, {{"rpc", method_},
                                      {"session", session_},
+                                     {"tenant", tenant_},
                                      {"code", code},
                                      {"us", micros},
                                      {"message", wire.error_message()}});
@@ -64,6 +71,7 @@ class Call final : public grpc::ServerUnaryReactor {
  private:
   const char* method_;
   std::string session_;
+  std::string tenant_;
   ServiceMetrics& metrics_;
   const bool log_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

@@ -18,6 +18,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "server/auth.h"
 #include "server/command_line.h"
 #include "server/grpc_server.h"
 #include "server/log.h"
@@ -43,6 +44,9 @@ ABSL_FLAG(std::string, tls_key_file, "", "PEM private key of --tls_cert_file");
 ABSL_FLAG(std::string, tls_client_ca_file, "",
           "PEM CA that client certificates must chain to; set: mTLS (clients without one are "
           "refused in the handshake)");
+ABSL_FLAG(std::string, auth_tokens_file, "",
+          "file of `token tenant` lines; set: every RPC but health needs `authorization: Bearer "
+          "<token>` (reloaded on SIGHUP)");
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
 
 namespace {
@@ -95,6 +99,14 @@ absl::Status Run() {
   options.workers = absl::GetFlag(FLAGS_workers);
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.log_requests = absl::GetFlag(FLAGS_log_requests);
+  std::unique_ptr<TokenTable> tokens;
+  if (const std::string path = absl::GetFlag(FLAGS_auth_tokens_file); !path.empty()) {
+    absl::StatusOr<std::unique_ptr<TokenTable>> loaded = TokenTable::Load(path);
+    if (!loaded.ok()) return loaded.status();
+    tokens = std::move(*loaded);
+    options.tokens = tokens.get();
+    Log("auth", absl::StrCat(tokens->size(), " tokens; every RPC but health needs one"));
+  }
   if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");
@@ -141,8 +153,19 @@ absl::Status Run() {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count(),
           " s"));
 
+  sigset_t wait_signals = stop_signals;
+  sigaddset(&wait_signals, SIGHUP);
   int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  while (sigwait(&wait_signals, &signal_number) == 0 && signal_number == SIGHUP) {
+    if (tokens == nullptr) continue;
+    if (absl::Status st = tokens->Reload(); !st.ok()) {
+      LogLine(LogLevel::kError,
+              {{"event", "auth"},
+               {"detail", absl::StrCat("reload failed, previous tokens stay: ", st.message())}});
+    } else {
+      Log("auth", absl::StrCat("reloaded: ", tokens->size(), " tokens"));
+    }
+  }
   Log("draining", absl::StrCat("signal ", signal_number));
   running->SetServing(false);
   service->StartDraining();
@@ -164,8 +187,9 @@ absl::Status Run() {
 int main(int argc, char** argv) {
   // Block the stop signals before any thread exists (gRPC's included): they inherit the mask, and
   // only the sigwait in Run() receives SIGTERM.
-  const sigset_t stop_signals = StopSignals();
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  sigset_t blocked = StopSignals();
+  sigaddset(&blocked, SIGHUP);  // token reloads, also taken by Run()'s sigwait
+  pthread_sigmask(SIG_BLOCK, &blocked, nullptr);
   absl::SetProgramUsageMessage(
       "Hosts VTS planning sessions over gRPC. --flagfile=FILE reads flags from FILE (one "
       "--name=value a line); flags on the command line override it wherever --flagfile stands.");

@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/agent/tuned_options.h"
+#include "server/auth.h"
 #include "server/call.h"
 #include "server/proto_convert.h"
 #include "server/session_ops.h"
@@ -39,6 +40,19 @@ absl::Status PlanningService::LoadModels(const std::vector<ModelSource>& sources
   }
   ready_.store(true, std::memory_order_release);
   return absl::OkStatus();
+}
+
+bool PlanningService::Admit(const grpc::CallbackServerContext& ctx, Call* call) {
+  if (options_.tokens == nullptr) return true;
+  absl::StatusOr<std::string> tenant = options_.tokens->Authenticate(ctx);
+  if (!tenant.ok()) {
+    call->Done(tenant.status());
+    return false;
+  }
+  // TODO(lead's store): sessions are not yet owned by a tenant; until then a token admits to
+  // every session, and per-tenant caps do not exist.
+  call->set_tenant(std::move(*tenant));
+  return true;
 }
 
 absl::Status PlanningService::CheckReady() const {
@@ -72,6 +86,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
                                                  const v1::ResetRequest* req,
                                                  v1::ResetResponse* resp) {
   Call* call = new Call("Reset", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::Status st = CheckReady();
   if (st.ok()) st = wire::CheckNameLength("model", req->model());
   if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
@@ -134,6 +149,7 @@ grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* 
                                                    const v1::ObserveRequest* req,
                                                    v1::ObserveResponse* resp) {
   Call* call = new Call("Observe", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
   if (!session.ok()) {
     call->Done(session.status());
@@ -158,6 +174,7 @@ grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx
                                                 const v1::PlanRequest* req,
                                                 v1::PlanResponse* resp) {
   Call* call = new Call("Plan", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
   if (!session.ok()) {
     call->Done(session.status());
@@ -179,6 +196,7 @@ grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerCo
                                                           const v1::ObserveAndPlanRequest* req,
                                                           v1::ObserveAndPlanResponse* resp) {
   Call* call = new Call("ObserveAndPlan", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
   if (!session.ok()) {
     call->Done(session.status());
@@ -210,6 +228,7 @@ grpc::ServerUnaryReactor* PlanningService::CloseSession(grpc::CallbackServerCont
                                                         const v1::CloseSessionRequest* req,
                                                         v1::CloseSessionResponse* resp) {
   Call* call = new Call("CloseSession", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::Status st = CheckReady();
   // Closing only unlinks the session; a call in flight keeps its shared_ptr and completes.
   if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
@@ -222,6 +241,7 @@ grpc::ServerUnaryReactor* PlanningService::GetBelief(grpc::CallbackServerContext
                                                      const v1::GetBeliefRequest* req,
                                                      v1::GetBeliefResponse* resp) {
   Call* call = new Call("GetBelief", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
   if (!session.ok()) {
     call->Done(session.status());
@@ -239,6 +259,7 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
                                                       const v1::ListModelsRequest* req,
                                                       v1::ListModelsResponse* resp) {
   Call* call = new Call("ListModels", "", metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
   absl::Status st = CheckReady();
   if (st.ok()) {
     for (const auto& [name, entry] : registry_.entries()) {

@@ -20,12 +20,17 @@
 
 namespace vts::server {
 
+class TokenTable;
+
 struct ServiceOptions {
   int max_sessions = 1000;
   std::chrono::milliseconds idle_timeout{std::chrono::minutes(10)};
   int workers = 2;
   int queue_capacity = 64;
   bool log_requests = true;  // one structured line per request on stderr
+  // Set: every RPC needs `authorization: Bearer <token>` (UNAUTHENTICATED otherwise); the caller
+  // keeps the table alive (and reloads it). Health is gRPC's own service and stays open.
+  const TokenTable* tokens = nullptr;
 };
 
 class Call;
@@ -69,6 +74,8 @@ class PlanningService final : public v1::PlannerService::CallbackService {
  private:
   friend class Call;
   absl::Status CheckReady() const;
+  // False (and the call finished UNAUTHENTICATED) when tokens are required and missing or wrong.
+  bool Admit(const grpc::CallbackServerContext& ctx, Call* call);
   absl::StatusOr<std::shared_ptr<Session>> Lookup(const std::string& id);
   // Queues `work` (run on a worker, returning the call's final status) or finishes the call with
   // RESOURCE_EXHAUSTED at once.

@@ -15,6 +15,7 @@ vts_add_test(server/proto_convert_test LIBS vts_server)
 vts_add_test(server/session_ops_test LIBS vts_server)
 vts_add_test(server/command_line_test LIBS vts_server)
 vts_add_test(server/log_test LIBS vts_server)
+vts_add_test(server/auth_test LIBS vts_server)
 vts_add_test(wire/image_header_test LIBS vts_server)
 vts_add_test(wire/client_text_test LIBS vts_server)
 vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
@@ -30,6 +31,8 @@ add_test(NAME service_hostile_client_strings COMMAND ${VTS_HARNESS} hostile
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_tls_and_mtls COMMAND ${VTS_HARNESS} tls
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
+add_test(NAME service_auth_tokens COMMAND ${VTS_HARNESS} auth
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_config_precedence COMMAND ${VTS_HARNESS} config
@@ -46,7 +49,7 @@ set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
-                     service_tls_and_mtls
+                     service_tls_and_mtls service_auth_tokens
                      service_config_precedence
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client PROPERTIES TIMEOUT ${vts_service_timeout}

@@ -506,10 +506,53 @@ def scenario_tls(args, workdir):
         fail("the server log does not say it listens with mTLS")
 
 
+def scenario_auth(args, workdir):
+    """--auth_tokens_file: every RPC needs a valid bearer token, health does not; SIGHUP reloads."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    tokens = os.path.join(workdir, "tokens")
+    with open(tokens, "w") as f:
+        f.write("# token tenant\nalpha-token-0123456789 alpha\n")
+    server = Server(args, workdir, "--auth_tokens_file", tokens)  # vts-health without a token
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+
+    def list_models(token):
+        metadata = [] if token is None else [("authorization", "Bearer " + token)]
+        try:
+            stub.ListModels(planner_pb2.ListModelsRequest(), metadata=metadata, timeout=10)
+            return "OK"
+        except grpc.RpcError as e:
+            return e.code().name
+
+    for token, expected in [(None, "UNAUTHENTICATED"), ("wrong-token-0123456789", "UNAUTHENTICATED"),
+                            ("alpha-token-0123456789", "OK")]:
+        if list_models(token) != expected:
+            fail(f"token {token}: expected {expected}")
+    try:
+        stub.Observe(planner_pb2.ObserveRequest(session_id="s"), timeout=10)
+        fail("Observe without a token was served")
+    except grpc.RpcError as e:
+        if e.code() != grpc.StatusCode.UNAUTHENTICATED:
+            fail(f"Observe without a token: expected UNAUTHENTICATED, got {e.code()}")
+    with open(tokens, "w") as f:
+        f.write("beta-token-0123456789 beta\n")
+    server.proc.send_signal(signal.SIGHUP)
+    give_up = time.monotonic() + 30
+    while list_models("beta-token-0123456789") != "OK":
+        if time.monotonic() > give_up or server.proc.poll() is not None:
+            fail("the rewritten token file was not taken on SIGHUP")
+        time.sleep(0.1)
+    if list_models("alpha-token-0123456789") != "UNAUTHENTICATED":
+        fail("a token removed from the file still works after SIGHUP")
+    records = log_records(server.stop())
+    if not any(r.get("rpc") == "ListModels" and r.get("tenant") == "beta" for r in records):
+        fail("request log lines lack the tenant")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
-                                             "metrics_port", "hostile", "config", "tls"])
+                                             "metrics_port", "hostile", "config", "tls", "auth"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
