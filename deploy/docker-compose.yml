@@ -15,7 +15,10 @@ x-replica: &replica
   image: vts:local
   # The sessions live in Redis, so a drain need not keep serving them here (--drain_sessions_s 0):
   # the other replicas do. --max_sessions is the cap of the whole fleet.
-  command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--metrics_port", "9464",
+  # --require_models: a replica whose models mount is missing or broken exits (and restarts)
+  # instead of passing its health check with the oracles alone.
+  command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--require_models",
+            "--metrics_port", "9464",
             "--session_store", "redis://redis:6379", "--workers", "2", "--max_sessions", "1000",
             "--idle_timeout_s", "600", "--drain_sessions_s", "0", "--drain_timeout_s", "10"]
   depends_on:

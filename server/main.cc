@@ -27,6 +27,9 @@
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "host:port to serve gRPC on (port 0: any)");
 ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<version>/)");
+ABSL_FLAG(bool, require_models, false,
+          "refuse to start unless a learned bundle loads from --models and none fails (a missing "
+          "or empty directory is fatal instead of serving the oracles alone)");
 ABSL_FLAG(int, metrics_port, 0, "Prometheus metrics HTTP port on the --listen host (0: off)");
 ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
@@ -107,6 +110,7 @@ absl::Status Run() {
     options.tokens = tokens.get();
     Log("auth", absl::StrCat(tokens->size(), " tokens; every RPC but health needs one"));
   }
+  options.require_models = absl::GetFlag(FLAGS_require_models);
   if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");
@@ -144,7 +148,8 @@ absl::Status Run() {
   if (absl::Status st = service->LoadModels(ListModelSources(absl::GetFlag(FLAGS_models)));
       !st.ok()) {
     running->server->Shutdown();
-    return st;
+    return absl::Status(st.code(), absl::StrCat("--models '", absl::GetFlag(FLAGS_models), "': ",
+                                                st.message()));
   }
   running->SetServing(true);
   Log("serving",

@@ -1,9 +1,8 @@
 // File: model_registry.cc
 // Warm-up runs the whole decision path once (filter, encoder, planner) so that the first client
-// request does not pay for lazy initialisation; a model that fails its warm-up is a start-up error.
+// request does not pay for lazy initialisation; a model that fails it is not served.
 #include "server/model_registry.h"
 
-#include <cstdio>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -12,6 +11,7 @@
 #include "core/models/model_loader.h"
 #include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
+#include "server/log.h"
 #include "wire/client_text.h"
 
 namespace vts::server {
@@ -28,9 +28,11 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir) {
   if (models_dir.empty()) return sources;
   absl::StatusOr<std::vector<models::BundleInfo>> bundles = models::ListModels(models_dir);
   if (!bundles.ok()) {
-    // A missing models directory serves the oracles only; a broken bundle fails at load instead.
-    std::fprintf(stderr, "{\"event\":\"models\",\"detail\":\"%s; serving oracle models only\"}\n",
-                 std::string(bundles.status().message()).c_str());
+    // A missing models directory serves the oracles only (vts-server --require_models refuses
+    // to start instead); a broken bundle fails at load.
+    LogLine(LogLevel::kError, {{"event", "models"},
+                               {"detail", absl::StrCat(bundles.status().message(),
+                                                       "; serving oracle models only")}});
     return sources;
   }
   for (const models::BundleInfo& info : *bundles) {

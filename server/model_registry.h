@@ -2,7 +2,8 @@
 // The models a server hosts. ListModelSources(models_dir) is the one place that decides what is
 // served: the analytic oracle of every domain that has one ("floor/oracle") and every bundle
 // models/<name>/<version>/manifest.json, named "<name>/<version>" (core/models/model_loader.h).
-// Each entry is loaded and warmed (one real plan) before the service reports SERVING.
+// Each entry is loaded and warmed (one real plan) before the service reports SERVING; one that fails
+// is kept with its error, so ListModels shows an operator why a bundle on disk takes no sessions.
 #pragma once
 
 #include <functional>
@@ -37,15 +38,25 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir);
 // Loads the model and its default domain and runs one Reset/Observe/Plan to warm caches.
 absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source);
 
+// A bundle that was found but did not load or warm up.
+struct FailedModel {
+  std::string name;
+  std::string domain;  // empty when the manifest could not be read
+  absl::Status error;
+};
+
 class ModelRegistry {
  public:
   void Add(ModelEntry entry) { entries_[entry.name] = std::move(entry); }
+  void AddFailed(FailedModel failed) { failed_[failed.name] = std::move(failed); }
   // INVALID_ARGUMENT listing the available names (an unknown field value, not a missing session).
   absl::StatusOr<const ModelEntry*> Find(const std::string& name) const;
   const std::map<std::string, ModelEntry>& entries() const { return entries_; }
+  const std::map<std::string, FailedModel>& failed() const { return failed_; }
 
  private:
   std::map<std::string, ModelEntry> entries_;
+  std::map<std::string, FailedModel> failed_;
 };
 
 }  // namespace vts::server

@@ -11,6 +11,7 @@
 #include "core/agent/tuned_options.h"
 #include "server/auth.h"
 #include "server/call.h"
+#include "server/log.h"
 #include "server/proto_convert.h"
 #include "server/session_ops.h"
 #include "wire/client_text.h"
@@ -30,13 +31,26 @@ PlanningService::PlanningService(ServiceOptions options)
 PlanningService::~PlanningService() { pool_.Shutdown(); }
 
 absl::Status PlanningService::LoadModels(const std::vector<ModelSource>& sources) {
+  int learned = 0;
   for (const ModelSource& source : sources) {
     absl::StatusOr<ModelEntry> entry = LoadAndWarm(source);
     if (!entry.ok()) {
-      return absl::Status(entry.status().code(),
-                          absl::StrCat("model '", source.name, "': ", entry.status().message()));
+      absl::Status error(entry.status().code(),
+                         absl::StrCat("model '", source.name, "': ", entry.status().message()));
+      LogLine(LogLevel::kError,
+              {{"event", "model_failed"}, {"model", source.name}, {"detail", error.ToString()}});
+      if (options_.require_models) return error;
+      registry_.AddFailed({source.name, source.domain, std::move(error)});
+      continue;
     }
+    LogLine(LogLevel::kInfo, {{"event", "model_loaded"}, {"model", source.name},
+                              {"domain", source.domain}});
+    learned += entry->model->specs().learned;
     registry_.Add(std::move(*entry));
+  }
+  if (options_.require_models && learned == 0) {
+    return absl::FailedPreconditionError(
+        "--require_models: no learned model bundle loaded, only the analytic oracles");
   }
   ready_.store(true, std::memory_order_release);
   return absl::OkStatus();
@@ -274,6 +288,12 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
       info->set_image_height(spec.image_height);
       info->set_image_width(spec.image_width);
       info->set_image_channels(spec.image_channels);
+    }
+    for (const auto& [name, failed] : registry_.failed()) {
+      v1::ModelInfo* info = resp->add_models();
+      info->set_name(name);
+      info->set_domain(failed.domain);
+      info->set_error(failed.error.ToString());
     }
   }
   call->Done(st);

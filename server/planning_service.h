@@ -31,6 +31,9 @@ struct ServiceOptions {
   // Set: every RPC needs `authorization: Bearer <token>` (UNAUTHENTICATED otherwise); the caller
   // keeps the table alive (and reloads it). Health is gRPC's own service and stays open.
   const TokenTable* tokens = nullptr;
+  // LoadModels fails unless at least one learned bundle loads and none fails (a bad mount of the
+  // models directory must fail start-up, not serve the oracles alone).
+  bool require_models = false;
 };
 
 class Call;
@@ -41,7 +44,8 @@ class PlanningService final : public v1::PlannerService::CallbackService {
   ~PlanningService() override;
 
   // Loads and warms every source, then accepts sessions. Until it returns OK every session RPC is
-  // UNAVAILABLE. Call once.
+  // UNAVAILABLE. A source that fails is logged as an error and listed with it by ListModels
+  // (fatal with require_models). Call once.
   absl::Status LoadModels(const std::vector<ModelSource>& sources);
   bool ready() const { return ready_.load(std::memory_order_acquire); }
   // New sessions are refused (UNAVAILABLE) from now on; existing ones keep being served.

@@ -37,6 +37,8 @@ add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_config_precedence COMMAND ${VTS_HARNESS} config
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+add_test(NAME service_bad_models_mount COMMAND ${VTS_HARNESS} bad_mount
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
 add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
@@ -50,7 +52,7 @@ set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeout
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
                      service_tls_and_mtls service_auth_tokens
-                     service_config_precedence
+                     service_config_precedence service_bad_models_mount
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})

@@ -219,13 +219,15 @@ absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_di
       std::ifstream in(version.path() / kManifestFile);
       if (!in) continue;
       const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
-      if (m.is_discarded() || !m.is_object()) continue;
+      const bool readable = !m.is_discarded() && m.is_object();
       BundleInfo info;
       info.name = absl::StrCat(name.path().filename().string(), "/",
                                version.path().filename().string());
       info.path = version.path().string();
-      info.domain = m.value("domain", "");
-      if (m.contains("training")) info.training = m["training"];
+      if (readable) {
+        info.domain = m.value("domain", "");
+        if (m.contains("training")) info.training = m["training"];
+      }
       found.push_back(std::move(info));
     }
   }

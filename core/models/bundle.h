@@ -57,8 +57,9 @@ struct BundleInfo {
   nlohmann::json training;  // the manifest's training metadata (may be null)
 };
 
-// Lists models_dir/<name>/<version>/manifest.json entries, sorted by name. Folders whose manifest
-// does not parse are skipped (they fail loudly when loaded). NOT_FOUND if models_dir is missing.
+// Lists models_dir/<name>/<version>/manifest.json entries, sorted by name. A manifest that does not
+// parse is listed all the same (domain empty), so that loading it fails loudly instead of the
+// bundle silently not existing. NOT_FOUND if models_dir is missing.
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir);
 
 }  // namespace vts::models

@@ -341,6 +341,53 @@ def scenario_config(args, workdir):
     print("command line over flagfile: --max_sessions 2 held; the file's --log_requests applied")
 
 
+def scenario_bad_mount(args, workdir):
+    """A models directory that is missing, empty or holds a broken bundle: with --require_models
+    the server refuses to start (it never answers SERVING); without it, a broken manifest.json is
+    an error line in the log and a ListModels entry with its error, and the rest is served."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    empty = os.path.join(workdir, "empty_models")
+    os.makedirs(empty)
+    broken = os.path.join(workdir, "broken_models")
+    shutil.copytree(os.path.join(args.models, "floor", "v1"), os.path.join(broken, "floor", "v1"))
+    os.makedirs(os.path.join(broken, "floor", "v2"))
+    with open(os.path.join(broken, "floor", "v2", "manifest.json"), "w") as f:
+        f.write('{"domain": "floor", "architecture": ')  # cut short, as by a failed copy
+    for models, what in [(os.path.join(workdir, "not_mounted"), "a missing directory"),
+                         (empty, "an empty directory"), (broken, "a broken bundle")]:
+        cmd = [args.server_bin, "--listen", "127.0.0.1:0", "--models", models, "--require_models",
+               "--port_file", os.path.join(workdir, "port.unused")]
+        try:
+            rc, output = run_rc(cmd, timeout=30)
+        except subprocess.TimeoutExpired:
+            fail(f"--require_models with {what}: the server started and kept running")
+        if rc == 0:
+            fail(f"--require_models with {what} started")
+        records = log_records(output)
+        if not any(r["level"] == "error" and models in r.get("detail", "") for r in records):
+            fail(f"--require_models with {what}: no error line naming {models}")
+    server = Server(args, workdir, "--models", broken)
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    listed = {m.name: m for m in stub.ListModels(planner_pb2.ListModelsRequest(), timeout=10).models}
+    if "floor/v2" not in listed or "manifest" not in listed["floor/v2"].error:
+        fail(f"ListModels should report floor/v2 with its manifest error, got {listed}")
+    if listed["floor/v1"].error or not listed["floor/v1"].learned:
+        fail("the intact bundle floor/v1 should be served")
+    stub.Reset(planner_pb2.ResetRequest(model="floor/v1", seed=1), timeout=30)
+    try:
+        stub.Reset(planner_pb2.ResetRequest(model="floor/v2", seed=1), timeout=30)
+        fail("a session was created on the broken bundle")
+    except grpc.RpcError as e:
+        if e.code() != grpc.StatusCode.INVALID_ARGUMENT:
+            fail(f"Reset on the broken bundle: expected INVALID_ARGUMENT, got {e.code()}")
+    records = log_records(server.stop())
+    if not any(r["level"] == "error" and r.get("event") == "model_failed" and
+               r.get("model") == "floor/v2" for r in records):
+        fail("the broken bundle was not logged as an error")
+    print("bad mounts refused with --require_models; a broken bundle logged and listed")
+
+
 def http_exchange(port, request_bytes):
     """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
     reply = b""
@@ -552,7 +599,8 @@ def scenario_auth(args, workdir):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
-                                             "metrics_port", "hostile", "config", "tls", "auth"])
+                                             "metrics_port", "hostile", "config", "tls", "auth",
+                                             "bad_mount"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:

@@ -171,5 +171,18 @@ TEST_F(BundleTest, ListsBundles) {
   EXPECT_THAT(ListModels((root_ / "missing").string()), StatusIs(absl::StatusCode::kNotFound));
 }
 
+// A broken manifest is listed (so that loading reports it) rather than silently skipped.
+TEST_F(BundleTest, ListsABundleWhoseManifestDoesNotParse) {
+  fs::create_directories(root_ / "floor" / "v2");
+  std::ofstream(root_ / "floor" / "v2" / "manifest.json") << "{\"domain\": \"floor\",";
+  auto list = ListModels(root_.string());
+  ASSERT_THAT(list, IsOk());
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_EQ((*list)[1].name, "floor/v2");
+  EXPECT_EQ((*list)[1].domain, "");
+  EXPECT_THAT(LoadObservationModel((*list)[1].path, "floor"),
+              StatusIs(absl::StatusCode::kDataLoss));
+}
+
 }  // namespace
 }  // namespace vts::models
