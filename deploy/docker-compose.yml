@@ -18,7 +18,7 @@ x-replica: &replica
   # --require_models: a replica whose models mount is missing or broken exits (and restarts)
   # instead of passing its health check with the oracles alone.
   command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--require_models",
-            "--metrics_port", "9464",
+            "--metrics_address", "0.0.0.0:9464",
             "--session_store", "redis://redis:6379", "--workers", "2", "--max_sessions", "1000",
             "--idle_timeout_s", "600", "--drain_sessions_s", "0", "--drain_timeout_s", "10"]
   depends_on:

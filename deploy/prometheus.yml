@@ -1,5 +1,5 @@
 # File: deploy/prometheus.yml
-# Scrapes every vts-server replica's metrics endpoint (--metrics_port 9464) and HAProxy's
+# Scrapes every vts-server replica's metrics endpoint (--metrics_address 0.0.0.0:9464) and HAProxy's
 # Prometheus exporter (/metrics on the stats port, 8404) inside the compose network. A replica's
 # series carry its instance label; sum over instances for the fleet.
 global:

@@ -33,3 +33,5 @@ target_link_libraries(vts_server
 add_executable(vts-server main.cc)
 target_link_libraries(vts-server PRIVATE vts_server vts_warnings
   absl::flags absl::flags_parse)
+# Only metrics.cc sees the version, so a new commit recompiles one file.
+set_source_files_properties(metrics.cc PROPERTIES COMPILE_DEFINITIONS VTS_GIT_VERSION="${VTS_GIT_VERSION}")

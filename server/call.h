@@ -30,13 +30,17 @@ class Call final : public grpc::ServerUnaryReactor {
       : method_(method),
         session_(session.substr(0, wire::kMaxNameBytes)),
         metrics_(metrics),
-        log_(log) {}
+        log_(log) {
+    metrics_.AddInFlight(1);
+  }
 
   void OnCancel() override { cancelled_.store(true, std::memory_order_relaxed); }
   void OnDone() override { delete this; }
 
   const std::atomic<bool>* cancelled() const { return &cancelled_; }
   void set_session(std::string id) { session_ = std::move(id); }
+  // The model the call acts on, once known: a label of its metrics and a field of its log line.
+  void set_model(std::string model) { model_ = std::move(model); }
   // The authenticated tenant (server/auth.h); empty when the server takes no tokens.
   const std::string& tenant() const { return tenant_; }
   void set_tenant(std::string tenant) { tenant_ = std::move(tenant); }
@@ -46,7 +50,8 @@ class Call final : public grpc::ServerUnaryReactor {
     const grpc::Status wire = ToGrpcStatus(status);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    metrics_.CountRequest(method_, wire.error_code(), seconds);
+    metrics_.CountRequest(method_, model_, wire.error_code(), seconds);
+    metrics_.AddInFlight(-1);
     if (log_) {
       const auto micros = static_cast<int64_t>(seconds * 1e6);
       const char* code = StatusCodeName(wire.error_code());
@@ -54,12 +59,14 @@ class Call final : public grpc::ServerUnaryReactor {
         LogLine(LogLevel::kInfo, {{"rpc", method_},
                                   {"session", session_},
                                   {"tenant", tenant_},
+                                  {"model", model_},
                                   {"code", code},
                                   {"us", micros}});
       } else {
         LogLine(LogLevel::kWarning, {{"rpc", method_},
                                      {"session", session_},
                                      {"tenant", tenant_},
+                                     {"model", model_},
                                      {"code", code},
                                      {"us", micros},
                                      {"message", wire.error_message()}});
@@ -72,6 +79,7 @@ class Call final : public grpc::ServerUnaryReactor {
   const char* method_;
   std::string session_;
   std::string tenant_;
+  std::string model_;
   ServiceMetrics& metrics_;
   const bool log_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

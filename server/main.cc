@@ -5,7 +5,7 @@
 // --drain_sessions_s (until the last one closes or expires, or a second signal), then in-flight
 // calls finish within --drain_timeout_s; exit 0.
 //
-//   vts-server --listen 127.0.0.1:50051 --models models --metrics_port 9464
+//   vts-server --listen 127.0.0.1:50051 --models models --metrics_address 127.0.0.1:9464
 #include <signal.h>
 
 #include <chrono>
@@ -17,6 +17,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "server/auth.h"
 #include "server/command_line.h"
@@ -30,7 +31,8 @@ ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<versi
 ABSL_FLAG(bool, require_models, false,
           "refuse to start unless a learned bundle loads from --models and none fails (a missing "
           "or empty directory is fatal instead of serving the oracles alone)");
-ABSL_FLAG(int, metrics_port, 0, "Prometheus metrics HTTP port on the --listen host (0: off)");
+ABSL_FLAG(std::string, metrics_address, "",
+          "host:port of the Prometheus /metrics endpoint, independent of --listen (empty: off)");
 ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
@@ -136,12 +138,20 @@ absl::Status Run() {
   }
 
   std::unique_ptr<MetricsHttpServer> metrics_http;
-  if (const int port = absl::GetFlag(FLAGS_metrics_port); port > 0) {
+  if (const std::string address = absl::GetFlag(FLAGS_metrics_address); !address.empty()) {
+    const size_t colon = address.rfind(':');
+    int port = 0;
+    if (colon == std::string::npos || !absl::SimpleAtoi(address.substr(colon + 1), &port) ||
+        port < 1 || port > 65535) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--metrics_address: '", address, "' is not host:port with a port 1..65535"));
+    }
     absl::StatusOr<std::unique_ptr<MetricsHttpServer>> started =
-        MetricsHttpServer::Start(HostOf(grpc_options.address), port, service->metrics().registry());
+        MetricsHttpServer::Start(HostOf(address), port, service->metrics().registry());
     if (!started.ok()) return started.status();
     metrics_http = std::move(*started);
-    Log("metrics", absl::StrCat(HostOf(grpc_options.address), ":", metrics_http->port()));
+    Log("metrics", absl::StrCat(HostOf(address), ":", metrics_http->port(), " version ",
+                                vts::server::BuildVersion()));
   }
 
   const auto load_start = std::chrono::steady_clock::now();

@@ -3,6 +3,10 @@
 // model's or a time-budgeted one up to seconds.
 #include "server/metrics.h"
 
+#ifndef VTS_GIT_VERSION
+#define VTS_GIT_VERSION "unknown"
+#endif
+
 namespace vts::server {
 namespace {
 
@@ -28,6 +32,22 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                   .Name("vts_request_latency_seconds")
                   .Help("Server-side RPC latency, from handler entry to Finish")
                   .Register(*registry_);
+  in_flight_ = &prometheus::BuildGauge()
+                    .Name("vts_requests_in_flight")
+                    .Help("RPCs between handler entry and Finish")
+                    .Register(*registry_)
+                    .Add({});
+  queue_depth_ = &prometheus::BuildGauge()
+                      .Name("vts_queue_depth")
+                      .Help("Requests waiting for a planning worker (--queue_capacity bounds it)")
+                      .Register(*registry_)
+                      .Add({});
+  prometheus::BuildGauge()
+      .Name("vts_build_info")
+      .Help("Always 1; the version label is the server build's git describe")
+      .Register(*registry_)
+      .Add({{"version", BuildVersion()}})
+      .Set(1);
   queue_wait_ = Stage(*registry_, "vts_queue_wait_seconds", "Time a request waited for a worker");
   belief_update_ = Stage(*registry_, "vts_belief_update_seconds", "Particle filter update time");
   tree_search_ = Stage(*registry_, "vts_tree_search_seconds", "PFT-DPW search time per decision");
@@ -51,11 +71,14 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                    .Add({});
 }
 
-void ServiceMetrics::CountRequest(const std::string& method, grpc::StatusCode code,
-                                  double seconds) {
-  requests_->Add({{"method", method}, {"code", StatusCodeName(code)}}).Increment();
-  latency_->Add({{"method", method}}, LatencyBuckets()).Observe(seconds);
+void ServiceMetrics::CountRequest(const std::string& method, const std::string& model,
+                                  grpc::StatusCode code, double seconds) {
+  requests_->Add({{"method", method}, {"model", model}, {"code", StatusCodeName(code)}})
+      .Increment();
+  latency_->Add({{"method", method}, {"model", model}}, LatencyBuckets()).Observe(seconds);
 }
+
+const char* BuildVersion() { return VTS_GIT_VERSION; }
 
 const char* StatusCodeName(grpc::StatusCode code) {
   switch (code) {

@@ -1,8 +1,9 @@
 // File: metrics.h
 // ServiceMetrics: the Prometheus metrics of the planning service (prometheus-cpp, scraped through
-// MetricsHttpServer on --metrics_port): requests by method and code, request latency, and
-// latency split into queue wait, belief update, network inference and tree search; active, expired
-// and rejected sessions. Network inference (every observation-model call, timed by
+// MetricsHttpServer on --metrics_address): requests by method, model and code, request latency by
+// method and model (model "" where the call named none or it failed before the lookup), requests
+// in flight, the planning queue's depth, latency split into queue wait, belief update, network
+// inference and tree search; active, expired and rejected sessions; vts_build_info{version}. Network inference (every observation-model call, timed by
 // models::TimedObservationModel) is also part of the belief-update and tree-search times it
 // happened in. Every method is thread safe.
 #pragma once
@@ -25,7 +26,11 @@ class ServiceMetrics {
 
   const std::shared_ptr<prometheus::Registry>& registry() const { return registry_; }
 
-  void CountRequest(const std::string& method, grpc::StatusCode code, double seconds);
+  void CountRequest(const std::string& method, const std::string& model, grpc::StatusCode code,
+                    double seconds);
+  // Calls between handler entry and Finish (queued, running or waiting to be admitted).
+  void AddInFlight(double delta) { in_flight_->Increment(delta); }
+  void SetQueueDepth(int n) { queue_depth_->Set(n); }
   void ObserveQueueWait(double seconds) { queue_wait_->Observe(seconds); }
   void ObserveBeliefUpdate(double seconds) { belief_update_->Observe(seconds); }
   void ObserveTreeSearch(double seconds) { tree_search_->Observe(seconds); }
@@ -38,6 +43,8 @@ class ServiceMetrics {
   std::shared_ptr<prometheus::Registry> registry_;
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* latency_;
+  prometheus::Gauge* in_flight_;
+  prometheus::Gauge* queue_depth_;
   prometheus::Histogram* queue_wait_;
   prometheus::Histogram* belief_update_;
   prometheus::Histogram* tree_search_;
@@ -46,6 +53,9 @@ class ServiceMetrics {
   prometheus::Counter* expired_;
   prometheus::Counter* rejected_;
 };
+
+// The build's `git describe` (CMake's VTS_GIT_VERSION), as vts_build_info reports it.
+const char* BuildVersion();
 
 // "OK", "INVALID_ARGUMENT", ...: the canonical names used in metric labels and log lines.
 const char* StatusCodeName(grpc::StatusCode code);

@@ -88,8 +88,10 @@ void PlanningService::Submit(
       pool_.TrySubmit([this, call, work = std::move(work)](planner::PlannerWorkspace& ws,
                                                            std::chrono::microseconds waited) {
         metrics_.ObserveQueueWait(std::chrono::duration<double>(waited).count());
+        metrics_.SetQueueDepth(pool_.queued());
         call->Done(work(ws, waited));
       });
+  metrics_.SetQueueDepth(pool_.queued());
   if (!queued) {
     call->Done(absl::ResourceExhaustedError(
         "the planning queue is full; retry with backoff or add workers (--queue_capacity)"));
@@ -108,6 +110,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   absl::StatusOr<agent::AgentOptions> options = absl::UnknownError("");
   absl::StatusOr<domain::TaskOverrides> task = absl::UnknownError("");
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
+  if (st.ok()) call->set_model(req->model());
   if (st.ok()) {
     options = ApplySettings(req->settings(), agent::TunedAgentOptions((*entry)->domain_name),
                             /*allow_filter=*/true, "settings");
@@ -172,6 +175,7 @@ grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* 
   Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace&,
                                                                 std::chrono::microseconds) {
     std::lock_guard<std::mutex> lock(session->mutex);
+    call->set_model(session->model);
     if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
     // Decoded here, under the lock: the image must have the session's model's shape.
     absl::StatusOr<Observation> observation =
@@ -197,6 +201,7 @@ grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx
   Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace& ws,
                                                                 std::chrono::microseconds waited) {
     std::lock_guard<std::mutex> lock(session->mutex);
+    call->set_model(session->model);
     absl::StatusOr<PlanSetup> setup =
         PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
     if (!setup.ok()) return setup.status();
@@ -219,6 +224,7 @@ grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerCo
   Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace& ws,
                                                                 std::chrono::microseconds waited) {
     std::lock_guard<std::mutex> lock(session->mutex);
+    call->set_model(session->model);
     // Observation, settings and deadline are checked before the belief changes.
     if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
     absl::StatusOr<Observation> observation =

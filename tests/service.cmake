@@ -74,3 +74,7 @@ add_test(NAME deploy_runtime_packages
                  $<TARGET_FILE:vts-server> $<TARGET_FILE:vts-health> $<TARGET_FILE:vts-client>
                  $<TARGET_FILE:vts-loadgen>)
 set_tests_properties(deploy_runtime_packages PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME deploy_grafana_dashboard
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/dashboard_test.py
+                 --dashboard ${PROJECT_SOURCE_DIR}/deploy/grafana/vts-dashboard.json
+                 --metrics_source ${PROJECT_SOURCE_DIR}/server/metrics.cc)

@@ -262,10 +262,12 @@ def scenario_node(args, workdir):
 
 def scenario_drain(args, workdir):
     metrics_port = free_port()
-    server = Server(args, workdir, "--metrics_port", str(metrics_port), "--drain_sessions_s", "30")
+    server = Server(args, workdir, "--metrics_address", f"127.0.0.1:{metrics_port}",
+                    "--drain_sessions_s", "30")
     text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
     for name in [b"vts_sessions_active", b"vts_network_inference_seconds_count",
-                 b"vts_tree_search_seconds_count", b"vts_queue_wait_seconds_count"]:
+                 b"vts_tree_search_seconds_count", b"vts_queue_wait_seconds_count",
+                 b"vts_requests_in_flight", b"vts_queue_depth", b'vts_build_info{version="']:
         if name not in text:
             fail(f"metrics endpoint lacks {name.decode()}")
     load_json = os.path.join(workdir, "drain_load.json")
@@ -274,14 +276,16 @@ def scenario_drain(args, workdir):
                              "--json", load_json],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Wait until requests are in flight; on a loaded machine the first may take a while.
-    counted = b'vts_requests_total{code="OK",method="ObserveAndPlan"}'
+    counted = b'vts_requests_total{code="OK",method="ObserveAndPlan",model="floor/oracle"}'
     deadline = time.monotonic() + 30
     text = b""
     while counted not in text and time.monotonic() < deadline and load.poll() is None:
         time.sleep(0.2)
         text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
     if counted not in text:
-        fail("metrics lack request counts by method and code")
+        fail("metrics lack request counts by method, model and code")
+    if b'vts_request_latency_seconds_count{method="ObserveAndPlan",model="floor/oracle"}' not in text:
+        fail("metrics lack the request latency by method and model")
     # SIGTERM while the load's two sessions are live: they keep being served (session grace),
     # a new session is refused, and the server exits soon after the load closes its sessions.
     server.proc.send_signal(signal.SIGTERM)
@@ -388,10 +392,10 @@ def scenario_bad_mount(args, workdir):
     print("bad mounts refused with --require_models; a broken bundle logged and listed")
 
 
-def http_exchange(port, request_bytes):
+def http_exchange(port, request_bytes, host="127.0.0.2"):
     """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
     reply = b""
-    with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
+    with socket.create_connection((host, port), timeout=10) as s:
         try:  # the server may answer and close before it read everything (a reset here)
             s.sendall(request_bytes)
             s.shutdown(socket.SHUT_WR)
@@ -407,9 +411,10 @@ def http_exchange(port, request_bytes):
 
 
 def scenario_metrics_port(args, workdir):
-    """A browser, port scanner or liveness probe on the metrics port must not kill the server."""
+    """A browser, port scanner or liveness probe on the metrics port must not kill the server.
+    The metrics listen on their own address (127.0.0.2, another loopback host than --listen's)."""
     metrics_port = free_port()
-    server = Server(args, workdir, "--metrics_port", str(metrics_port))
+    server = Server(args, workdir, "--metrics_address", f"127.0.0.2:{metrics_port}")
     for request, expected in [(b"GET / HTTP/1.1\r\nHost: x\r\n\r\n", 404),
                               (b"GET /x HTTP/1.1\r\n\r\n", 404),
                               (b"\x16\x03\x01garbage\r\n\r\n", 400),
@@ -427,11 +432,11 @@ def scenario_metrics_port(args, workdir):
             server.dump()
             fail(f"vts-server died after {request[:30]!r} on the metrics port")
     # A connection that sends nothing and one that sends a huge head are cut off, not served forever.
-    with socket.create_connection(("127.0.0.1", metrics_port), timeout=10):
+    with socket.create_connection(("127.0.0.2", metrics_port), timeout=10):
         pass
     if http_exchange(metrics_port, b"GET /" + b"a" * 100000) not in (400, None):
         fail("an oversized request head should get 400 or a closed connection")
-    text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
+    text = urllib.request.urlopen(f"http://127.0.0.2:{metrics_port}/metrics", timeout=10).read()
     if b"vts_sessions_active" not in text:
         fail("the metrics endpoint stopped serving after bad requests")
     run([args.health_bin, "--server", server.address, "--wait_s", "10"], timeout=30)
