@@ -32,7 +32,8 @@ ABSL_FLAG(bool, require_models, false,
           "refuse to start unless a learned bundle loads from --models and none fails (a missing "
           "or empty directory is fatal instead of serving the oracles alone)");
 ABSL_FLAG(std::string, metrics_address, "",
-          "host:port of the Prometheus /metrics endpoint, independent of --listen (empty: off)");
+          "host:port of the Prometheus /metrics endpoint, independent of --listen (port 0: any free "
+          "one; empty: off)");
 ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
@@ -142,9 +143,9 @@ absl::Status Run() {
     const size_t colon = address.rfind(':');
     int port = 0;
     if (colon == std::string::npos || !absl::SimpleAtoi(address.substr(colon + 1), &port) ||
-        port < 1 || port > 65535) {
+        port < 0 || port > 65535) {
       return absl::InvalidArgumentError(
-          absl::StrCat("--metrics_address: '", address, "' is not host:port with a port 1..65535"));
+          absl::StrCat("--metrics_address: '", address, "' is not host:port with a port 0..65535 (0: any free one)"));
     }
     absl::StatusOr<std::unique_ptr<MetricsHttpServer>> started =
         MetricsHttpServer::Start(HostOf(address), port, service->metrics().registry());
