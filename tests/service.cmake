@@ -48,13 +48,19 @@ add_test(NAME service_node_client COMMAND ${VTS_HARNESS} node
          --world_bin $<TARGET_FILE:vts-world> --node_package ${PROJECT_SOURCE_DIR}/client/node
          --proto_dir ${PROJECT_SOURCE_DIR}/proto --npm_cache ${CMAKE_CURRENT_BINARY_DIR}/npm_cache)
 set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
+# The README's "start the service and drive it" block, run verbatim (docs/readme_service_lines_test.py).
+add_test(NAME readme_service_lines
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_service_lines_test.py
+                 --readme ${PROJECT_SOURCE_DIR}/README.md --repo ${PROJECT_SOURCE_DIR}
+                 --bin_dir $<TARGET_FILE_DIR:vts-server> --workdir ${CMAKE_CURRENT_BINARY_DIR}/service_runs)
 set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeouts (sanitizer builds)")
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
                      service_tls_and_mtls service_auth_tokens
                      service_config_precedence service_bad_models_mount
                      service_end_to_end_client service_loadgen_smoke
-                     service_python_package service_node_client PROPERTIES TIMEOUT ${vts_service_timeout}
+                     service_python_package service_node_client readme_service_lines
+                     PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
 
 find_program(VTS_DOCKER_COMPOSE docker-compose)
