@@ -28,7 +28,6 @@ absl::StatusOr<std::unique_ptr<Agent>> Agent::Create(
                                                    model->specs().domain, "', not '",
                                                    domain->spec().name, "'"));
   }
-  options.planner.discount = domain->spec().discount;
   VTS_RETURN_IF_ERROR(options.Validate());
   return std::unique_ptr<Agent>(new Agent(std::move(domain), std::move(model), options));
 }
@@ -38,8 +37,7 @@ Agent::Agent(std::shared_ptr<const domain::Domain> domain,
     : domain_(std::move(domain)),
       model_(std::move(model)),
       options_(options),
-      filter_(*domain_, *model_, options.filter),
-      planner_(std::make_unique<planner::PftDpwPlanner>(*domain_, *model_, options.planner)) {
+      filter_(*domain_, *model_, options.filter) {
   Reset(0);
 }
 
@@ -77,25 +75,63 @@ absl::Status Agent::Observe(std::optional<int> executed_action, const Observatio
   return absl::OkStatus();
 }
 
-absl::StatusOr<planner::PlanResult> Agent::Plan(StopCondition stop, planner::PlannerWorkspace& ws) {
+absl::StatusOr<planner::PlanResult> Agent::Plan(StopCondition stop, planner::PlannerWorkspace& ws,
+                                                const planner::PlannerOptions* decision_options) {
   if (!last_features_.has_value()) {
     return absl::FailedPreconditionError("Plan called before the first observation");
+  }
+  if (decision_options != nullptr) {
+    AgentOptions checked = options_;
+    checked.planner = *decision_options;
+    VTS_RETURN_IF_ERROR(checked.Validate());
   }
   if (options_.planner_kind == PlannerKind::kGreedy) {
     planner::PlanResult result;
     result.action = domain_->GreedyAction(belief_.particles);
     return result;
   }
-  return planner_->Plan(belief_.particles, rng_, stop, ws);
+  // The planner only binds references and options, so one per decision costs nothing.
+  const planner::PftDpwPlanner planner(
+      *domain_, *model_, decision_options != nullptr ? *decision_options : options_.planner);
+  return planner.Plan(belief_.particles, rng_, stop, ws);
 }
 
-absl::Status Agent::SetPlannerOptions(const planner::PlannerOptions& planner_options) {
-  AgentOptions next = options_;
-  next.planner = planner_options;
-  next.planner.discount = domain_->spec().discount;
-  VTS_RETURN_IF_ERROR(next.Validate());
-  options_ = next;
-  planner_ = std::make_unique<planner::PftDpwPlanner>(*domain_, *model_, options_.planner);
+AgentState Agent::state() const {
+  return AgentState{belief_, last_features_, rng_.state(), depleted_};
+}
+
+absl::Status Agent::Restore(AgentState state) {
+  const int n = options_.filter.num_particles;
+  const int dim = domain_->spec().state_dim;
+  const ParticleSet& p = state.belief.particles;
+  if (p.size() != n || p.dim() != dim || p.weights.size() != n) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "belief: ", p.size(), "x", p.dim(), " states and ", p.weights.size(), " weights; this session has ",
+        n, " particles of size ", dim));
+  }
+  if (!p.states.allFinite() || !p.weights.allFinite() || (p.weights.array() < 0).any()) {
+    return absl::InvalidArgumentError("belief: states and weights must be finite, weights >= 0");
+  }
+  if (state.belief.step < 0 || state.belief.step > domain_->spec().max_steps) {
+    return absl::InvalidArgumentError(absl::StrCat("belief: step ", state.belief.step,
+                                                   " is outside [0, ", domain_->spec().max_steps, "]"));
+  }
+  if (state.last_features.has_value() &&
+      (state.last_features->size() != model_->specs().feature_dim ||
+       !state.last_features->allFinite())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "features: ", state.last_features->size(), " values; model '", model_->specs().name,
+        "' encodes observations into ", model_->specs().feature_dim, " finite values"));
+  }
+  if (!state.last_features.has_value() && state.belief.step != 0) {
+    return absl::InvalidArgumentError("features: missing although actions were executed");
+  }
+  Rng rng;
+  if (!rng.set_state(state.rng)) return absl::InvalidArgumentError("rng: all-zero state");
+  belief_ = std::move(state.belief);
+  last_features_ = std::move(state.last_features);
+  rng_ = rng;
+  depleted_ = state.depleted;
   return absl::OkStatus();
 }
 

@@ -26,6 +26,14 @@ namespace vts::agent {
 
 enum class PlannerKind { kVts, kGreedy };
 
+// The mutable part of an Agent (see Agent::state()).
+struct AgentState {
+  belief::ParticleBelief belief;
+  std::optional<Features> last_features;  // unset before the first observation
+  Rng::State rng;
+  bool depleted = false;
+};
+
 struct AgentOptions {
   belief::FilterOptions filter;
   planner::PlannerOptions planner;
@@ -49,11 +57,18 @@ class Agent {
   absl::Status Observe(std::optional<int> executed_action, const Observation& observation);
 
   // FAILED_PRECONDITION before the first observation. `stop` adds a deadline or cancel flag to the
-  // options' query cap and time budget.
-  absl::StatusOr<planner::PlanResult> Plan(StopCondition stop, planner::PlannerWorkspace& ws);
+  // options' query cap and time budget. The session's planner options, or `decision_options` for
+  // this decision only (INVALID_ARGUMENT when they are invalid or change the likelihood rule).
+  absl::StatusOr<planner::PlanResult> Plan(
+      StopCondition stop, planner::PlannerWorkspace& ws,
+      const planner::PlannerOptions* decision_options = nullptr);
 
-  // Replaces planner settings between decisions (validated).
-  absl::Status SetPlannerOptions(const planner::PlannerOptions& options);
+  // Everything that changes while an episode runs, so that a session can be saved and continued
+  // in another process with bit-identical later decisions.
+  AgentState state() const;
+  // INVALID_ARGUMENT (naming the field) when `state` does not fit this agent's domain, model or
+  // filter options; the agent is unchanged then.
+  absl::Status Restore(AgentState state);
 
   const belief::ParticleBelief& belief() const { return belief_; }
   bool has_observation() const { return last_features_.has_value(); }
@@ -71,7 +86,6 @@ class Agent {
   std::shared_ptr<const models::ObservationModel> model_;
   AgentOptions options_;
   belief::ParticleFilter filter_;
-  std::unique_ptr<planner::PftDpwPlanner> planner_;
   belief::ParticleBelief belief_;
   std::optional<Features> last_features_;
   Rng rng_;

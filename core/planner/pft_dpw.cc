@@ -109,7 +109,7 @@ double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace&
   SearchTree& tree = ws.tree;
   if (depth == 0 || tree.belief_terminal[b]) return 0.0;
   const int32_t a = SelectAction(b, rng, ws);
-  const double gamma = options_.discount;
+  const double gamma = domain_.spec().discount;
   double total;
   if (MayWiden(tree.action_num_beliefs[a], tree.action_visits[a], options_.observation_widening_k,
                options_.observation_widening_alpha)) {

@@ -41,7 +41,6 @@ absl::Status PlannerOptions::Validate() const {
     return OutOfRange("particles_per_node", particles_per_node, 1, kMaxParticles);
   }
   if (max_depth < 1 || max_depth > kMaxDepth) return OutOfRange("max_depth", max_depth, 1, kMaxDepth);
-  if (!Within(discount, 0.0, 1.0)) return OutOfRange("discount", discount, 0, 1);
   if (!Within(max_backup, 0.0, 1.0)) return OutOfRange("max_backup", max_backup, 0, 1);
   return absl::OkStatus();
 }

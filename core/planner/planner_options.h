@@ -21,7 +21,6 @@ struct PlannerOptions {
   double observation_widening_alpha = 0.25;         // α_o
   int particles_per_node = 100;
   int max_depth = 10;
-  double discount = 0.99;
   // What a belief node passes up to its parent's Q: (1 − w)·the sampled return + w·its best
   // action value. 0 is the spec's Monte Carlo mean; next to a trap it lets random widening drag
   // the value of approaching below waiting, so Light-Dark is tuned to 0.75 (TunedAgentOptions).

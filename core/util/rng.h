@@ -72,6 +72,30 @@ class Rng {
   // A child generator whose stream is independent of this one's future draws.
   Rng Fork() { return Rng(NextU64()); }
 
+  // The complete generator state, so that a session moved to another process continues the very
+  // same stream (the Marsaglia spare included).
+  struct State {
+    uint64_t words[4] = {0, 0, 0, 0};
+    double spare_normal = 0.0;
+    bool has_spare_normal = false;
+    bool operator==(const State&) const = default;
+  };
+  State state() const {
+    State s;
+    for (int i = 0; i < 4; ++i) s.words[i] = state_[i];
+    s.spare_normal = spare_normal_;
+    s.has_spare_normal = has_spare_normal_;
+    return s;
+  }
+  // xoshiro256** must not be all zero: false (and no change) for such a state.
+  bool set_state(const State& s) {
+    if ((s.words[0] | s.words[1] | s.words[2] | s.words[3]) == 0) return false;
+    for (int i = 0; i < 4; ++i) state_[i] = s.words[i];
+    spare_normal_ = s.spare_normal;
+    has_spare_normal_ = s.has_spare_normal;
+    return true;
+  }
+
  private:
   static uint64_t RotateLeft(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 

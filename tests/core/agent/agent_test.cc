@@ -100,11 +100,85 @@ TEST(AgentTest, CreateValidates) {
                             std::make_shared<models::FloorOracleModel>(), options),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("likelihood rule")));
   auto agent = MakeAgent();
+  ASSERT_THAT(agent->Observe(std::nullopt, Obs(1, 0.25f, 1, 0.25f)), IsOk());
   planner::PlannerOptions bad;
   bad.max_depth = 0;
-  EXPECT_THAT(agent->SetPlannerOptions(bad),
+  planner::PlannerWorkspace ws;
+  EXPECT_THAT(agent->Plan(StopCondition(), ws, &bad),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_depth")));
   EXPECT_EQ(agent->options().planner.max_depth, 10);
+}
+
+// Drives `agent` one step: observe the given wall distances, then plan.
+int StepAndPlan(Agent& agent, std::optional<int> action, float l, float d, float r, float u) {
+  EXPECT_THAT(agent.Observe(action, Obs(l, d, r, u)), IsOk());
+  planner::PlannerWorkspace ws;
+  auto plan = agent.Plan(StopCondition(), ws);
+  EXPECT_THAT(plan, IsOk());
+  return plan.ok() ? plan->action : -1;
+}
+
+TEST(AgentStateTest, ARestoredAgentContinuesBitIdentically) {
+  auto original = MakeAgent();
+  original->Reset(11);
+  int action = StepAndPlan(*original, std::nullopt, 1.0f, 0.25f, 1.0f, 0.25f);
+  action = StepAndPlan(*original, action, 0.9f, 0.25f, 1.1f, 0.25f);
+  // Odd state on purpose: a spare normal may be pending in the generator.
+  auto moved = MakeAgent();
+  ASSERT_THAT(moved->Restore(original->state()), IsOk());
+  for (int t = 0; t < 6; ++t) {
+    const int a = StepAndPlan(*original, action, 0.8f + 0.05f * t, 0.25f, 1.2f, 0.25f);
+    const int b = StepAndPlan(*moved, action, 0.8f + 0.05f * t, 0.25f, 1.2f, 0.25f);
+    ASSERT_EQ(a, b) << "step " << t;
+    action = a;
+  }
+  EXPECT_EQ(moved->belief().particles.states, original->belief().particles.states);
+  EXPECT_EQ(moved->belief().particles.weights, original->belief().particles.weights);
+  EXPECT_EQ(moved->state().rng, original->state().rng);
+}
+
+TEST(AgentStateTest, RestoreRejectsAStateThatDoesNotFitAndChangesNothing) {
+  auto agent = MakeAgent();
+  agent->Reset(3);
+  ASSERT_THAT(agent->Observe(std::nullopt, Obs(1, 0.25f, 1, 0.25f)), IsOk());
+  const AgentState before = agent->state();
+  AgentState wrong = before;
+  wrong.belief.particles.Resize(7, 2);
+  EXPECT_THAT(agent->Restore(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("7x2 states")));
+  wrong = before;
+  wrong.belief.particles.weights[0] = NAN;
+  EXPECT_THAT(agent->Restore(wrong), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("finite")));
+  wrong = before;
+  wrong.last_features = Features::Zero(3);
+  EXPECT_THAT(agent->Restore(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("features: 3 values")));
+  wrong = before;
+  wrong.rng = Rng::State{};
+  EXPECT_THAT(agent->Restore(wrong), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("rng")));
+  wrong = before;
+  wrong.belief.step = -1;
+  EXPECT_THAT(agent->Restore(wrong), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("step -1")));
+  EXPECT_EQ(agent->state().belief.particles.states, before.belief.particles.states);
+  EXPECT_EQ(agent->state().rng, before.rng);
+}
+
+TEST(AgentTest, DecisionOptionsApplyToOneDecisionOnly) {
+  auto agent = MakeAgent();
+  agent->Reset(2);
+  ASSERT_THAT(agent->Observe(std::nullopt, Obs(1, 0.25f, 1, 0.25f)), IsOk());
+  planner::PlannerWorkspace ws;
+  planner::PlannerOptions few = agent->options().planner;
+  few.max_queries = 7;
+  auto once = agent->Plan(StopCondition(), ws, &few);
+  ASSERT_THAT(once, IsOk());
+  EXPECT_EQ(once->queries, 7);
+  auto next = agent->Plan(StopCondition(), ws);
+  ASSERT_THAT(next, IsOk());
+  EXPECT_EQ(next->queries, agent->options().planner.max_queries);
+  few.likelihood_rule = belief::LikelihoodRule::kProbability;
+  EXPECT_THAT(agent->Plan(StopCondition(), ws, &few),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("likelihood rule")));
 }
 
 }  // namespace
