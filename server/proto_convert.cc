@@ -177,14 +177,12 @@ bool HasSettings(const v1::PlannerSettings& s) {
   return s.has_queries() || s.has_time_budget_ms() || s.has_exploration() ||
          s.has_action_widening_k() || s.has_action_widening_alpha() ||
          s.has_observation_widening_k() || s.has_observation_widening_alpha() ||
-         s.has_particles_per_node() || s.has_max_depth() || s.has_max_backup() ||
-         s.has_num_particles() || s.has_min_proposals();
+         s.has_particles_per_node() || s.has_max_depth() || s.has_max_backup();
 }
 
-absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
-                                                  agent::AgentOptions base, bool allow_filter,
-                                                  const std::string& field) {
-  planner::PlannerOptions& p = base.planner;
+absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSettings& s,
+                                                             planner::PlannerOptions p,
+                                                             const std::string& field) {
   if (s.has_queries()) p.max_queries = s.queries();
   if (s.has_time_budget_ms()) {
     const double ms = s.time_budget_ms();
@@ -205,27 +203,36 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& s,
   if (s.has_particles_per_node()) p.particles_per_node = s.particles_per_node();
   if (s.has_max_depth()) p.max_depth = s.max_depth();
   if (s.has_max_backup()) p.max_backup = s.max_backup();
-  if (s.has_min_proposals()) {
-    if (!allow_filter) return Invalid(field + ".min_proposals", "can only be set at Reset");
-    base.filter.min_proposals = s.min_proposals();
-  }
+  if (absl::Status st = p.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
+  return p;
+}
+
+absl::StatusOr<belief::FilterOptions> ApplyFilterSettings(const v1::FilterSettings& s,
+                                                          belief::FilterOptions f,
+                                                          const std::string& field) {
+  if (s.has_min_proposals()) f.min_proposals = s.min_proposals();
   if (s.has_num_particles()) {
-    if (!allow_filter) {
-      return Invalid(field + ".num_particles", "can only be set at Reset");
-    }
     if (s.num_particles() < 1 || s.num_particles() > planner::PlannerOptions::kMaxParticles) {
       return Invalid(field + ".num_particles",
                      absl::StrCat("is ", s.num_particles(), "; must be in [1, ",
                                   planner::PlannerOptions::kMaxParticles, "]"));
     }
-    base.filter.num_particles = s.num_particles();
+    f.num_particles = s.num_particles();
   }
-  if (absl::Status st = base.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
+  if (absl::Status st = f.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
+  return f;
+}
+
+absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& settings,
+                                                  const v1::FilterSettings& filter,
+                                                  agent::AgentOptions base) {
+  VTS_ASSIGN_OR_RETURN(base.planner, ApplyPlannerSettings(settings, base.planner, "settings"));
+  VTS_ASSIGN_OR_RETURN(base.filter, ApplyFilterSettings(filter, base.filter, "filter"));
+  if (absl::Status st = base.Validate(); !st.ok()) return Invalid("settings", std::string(st.message()));
   return base;
 }
 
-void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* s) {
-  const planner::PlannerOptions& p = options.planner;
+void SettingsToProto(const planner::PlannerOptions& p, v1::PlannerSettings* s) {
   s->set_queries(p.max_queries);
   s->set_time_budget_ms(p.time_budget.count() / 1000.0);
   s->set_exploration(p.exploration);
@@ -236,8 +243,11 @@ void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* s)
   s->set_particles_per_node(p.particles_per_node);
   s->set_max_depth(p.max_depth);
   s->set_max_backup(p.max_backup);
-  s->set_num_particles(options.filter.num_particles);
-  s->set_min_proposals(options.filter.min_proposals);
+}
+
+void FilterSettingsToProto(const belief::FilterOptions& f, v1::FilterSettings* s) {
+  s->set_num_particles(f.num_particles);
+  s->set_min_proposals(f.min_proposals);
 }
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,

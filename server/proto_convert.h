@@ -23,15 +23,23 @@ absl::StatusOr<Observation> ObservationFromProto(const v1::Observation& proto,
                                                  const std::string& field = "observation");
 void ObservationToProto(const Observation& observation, v1::Observation* proto);
 
-// Overlays the set fields of `settings` on `base` and validates the result (PlannerOptions
-// limits). `allow_filter` is false for a per-decision override (the filter's num_particles and
-// min_proposals are Reset only).
+// Overlay the set fields of the message on `base` and validate the result against the options'
+// limits; INVALID_ARGUMENT names the field under `field`. Planner settings may come with any
+// decision; filter settings only with Reset.
+absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSettings& settings,
+                                                             planner::PlannerOptions base,
+                                                             const std::string& field = "settings");
+absl::StatusOr<belief::FilterOptions> ApplyFilterSettings(const v1::FilterSettings& settings,
+                                                          belief::FilterOptions base,
+                                                          const std::string& field = "filter");
+// Both, for Reset ("settings", "filter"), plus the check that they fit together.
 absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& settings,
-                                                  agent::AgentOptions base, bool allow_filter,
-                                                  const std::string& field = "settings");
+                                                  const v1::FilterSettings& filter,
+                                                  agent::AgentOptions base);
 bool HasSettings(const v1::PlannerSettings& settings);
-// Every field of `settings` from `options` (what ApplySettings reads back unchanged).
-void SettingsToProto(const agent::AgentOptions& options, v1::PlannerSettings* settings);
+// Every field from the options (what the Apply functions read back unchanged).
+void SettingsToProto(const planner::PlannerOptions& options, v1::PlannerSettings* settings);
+void FilterSettingsToProto(const belief::FilterOptions& options, v1::FilterSettings* settings);
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,
                                                     const std::string& field = "task");

@@ -89,15 +89,16 @@ TEST(PlanningServiceTest, ResetReportsTheSessionsSettings) {
   InProcessServer server;
   v1::PlannerSettings asked;
   asked.set_queries(250);
-  asked.set_num_particles(300);
-  const v1::ResetResponse resp = NewSession(server.stub(), "floor/oracle", asked);
+  v1::FilterSettings asked_filter;
+  asked_filter.set_num_particles(300);
+  const v1::ResetResponse resp = NewSession(server.stub(), "floor/oracle", asked, asked_filter);
   const v1::PlannerSettings& s = resp.settings();
-  EXPECT_EQ(s.queries(), 250);        // asked for
-  EXPECT_EQ(s.num_particles(), 300);  // asked for
-  EXPECT_EQ(s.exploration(), 10.0);   // the paper's c
-  EXPECT_EQ(s.max_backup(), 0.0);     // Floor Positioning's tuned backup: the mean
+  EXPECT_EQ(s.queries(), 250);                       // asked for
+  EXPECT_EQ(resp.filter().num_particles(), 300);     // asked for
+  EXPECT_EQ(s.exploration(), 10.0);                  // the paper's c
+  EXPECT_EQ(s.max_backup(), 0.0);                    // Floor Positioning's tuned backup: the mean
   EXPECT_EQ(s.particles_per_node(), 100);
-  EXPECT_EQ(s.min_proposals(), 0);
+  EXPECT_EQ(resp.filter().min_proposals(), 0);
 }
 
 TEST(PlanningServiceTest, UnknownSessionIsNotFoundForEveryRpc) {
@@ -174,10 +175,6 @@ TEST(PlanningServiceTest, BadInputsAreRejectedAndChangeNothing) {
   nan_budget.set_time_budget_ms(NAN);
   ExpectCode(Plan(stub, id, &plan, nan_budget), grpc::StatusCode::INVALID_ARGUMENT,
              "settings.time_budget_ms");
-  v1::PlannerSettings particles;
-  particles.set_num_particles(10);
-  ExpectCode(Plan(stub, id, &plan, particles), grpc::StatusCode::INVALID_ARGUMENT,
-             "only be set at Reset");
   {  // ObserveAndPlan with bad settings must not apply its (valid) observation either.
     grpc::ClientContext ctx;
     v1::ObserveAndPlanRequest req;
@@ -203,10 +200,10 @@ TEST(PlanningServiceTest, ResetValidatesModelSettingsAndTask) {
   auto& stub = server.stub();
   grpc::Status st;
   v1::PlannerSettings settings;
-  settings.set_num_particles(20000);
-  Reset(stub, 1, &st, settings);
-  ExpectCode(st, grpc::StatusCode::INVALID_ARGUMENT, "settings.num_particles");
-  settings.Clear();
+  v1::FilterSettings filter;
+  filter.set_num_particles(20000);
+  Reset(stub, 1, &st, settings, filter);
+  ExpectCode(st, grpc::StatusCode::INVALID_ARGUMENT, "filter.num_particles");
   settings.set_max_depth(1000);
   Reset(stub, 1, &st, settings);
   ExpectCode(st, grpc::StatusCode::INVALID_ARGUMENT, "max_depth");
@@ -226,7 +223,7 @@ TEST(PlanningServiceTest, ResetValidatesModelSettingsAndTask) {
     ExpectCode(stub.Reset(&ctx, req, &resp), grpc::StatusCode::INVALID_ARGUMENT,
                "task.extra_traps[0]");
   }
-  EXPECT_EQ(server.service().sessions().size(), 0);
+  EXPECT_EQ(server.service().sessions().Count().value_or(-1), 0);
 }
 
 TEST(PlanningServiceTest, LaterObservationsNameTheirMoveOrSayTheyReobserve) {

@@ -26,12 +26,14 @@ inline v1::Observation Vector(const std::vector<float>& values) {
 }
 
 inline std::string Reset(v1::PlannerService::Stub& stub, uint64_t seed,
-                         grpc::Status* status = nullptr, const v1::PlannerSettings& settings = {}) {
+                         grpc::Status* status = nullptr, const v1::PlannerSettings& settings = {},
+                         const v1::FilterSettings& filter = {}) {
   grpc::ClientContext ctx;
   v1::ResetRequest req;
   req.set_model("floor/oracle");
   req.set_seed(seed);
   *req.mutable_settings() = settings;
+  *req.mutable_filter() = filter;
   v1::ResetResponse resp;
   grpc::Status st = stub.Reset(&ctx, req, &resp);
   if (status != nullptr)
@@ -43,11 +45,13 @@ inline std::string Reset(v1::PlannerService::Stub& stub, uint64_t seed,
 
 // A new session on `model`: the whole response (its effective settings among them); expects OK.
 inline v1::ResetResponse NewSession(v1::PlannerService::Stub& stub, const std::string& model,
-                                    const v1::PlannerSettings& settings = {}) {
+                                    const v1::PlannerSettings& settings = {},
+                                    const v1::FilterSettings& filter = {}) {
   grpc::ClientContext ctx;
   v1::ResetRequest req;
   req.set_model(model);
   *req.mutable_settings() = settings;
+  *req.mutable_filter() = filter;
   v1::ResetResponse resp;
   const grpc::Status st = stub.Reset(&ctx, req, &resp);
   EXPECT_TRUE(st.ok()) << model << ": " << st.error_message();
