@@ -6,7 +6,7 @@
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 
-add_library(vts_channel channel_credentials.cc)
+add_library(vts_channel channel.cc channel_credentials.cc)
 target_link_libraries(vts_channel PUBLIC gRPC::grpc++ absl::status absl::statusor
   PRIVATE absl::flags absl::strings vts_warnings)
 target_include_directories(vts_channel PUBLIC ${PROJECT_SOURCE_DIR})

@@ -25,7 +25,6 @@ RemoteController::~RemoteController() {
 }
 
 absl::Status RemoteController::Reset(uint64_t seed) {
-  grpc::ClientContext ctx;
   v1::ResetRequest req;
   req.set_model(options_.model);
   req.set_seed(seed);
@@ -33,28 +32,43 @@ absl::Status RemoteController::Reset(uint64_t seed) {
   *req.mutable_task() = options_.task;
   req.set_session_id(session_id_);
   v1::ResetResponse resp;
-  const grpc::Status status = stub_->Reset(&ctx, req, &resp);
+  // A restart is safe to repeat; a lost reply to a create leaves an orphan session that expires.
+  const grpc::Status status = WithRetries(
+      options_.retry,
+      [&] {
+        grpc::ClientContext ctx;
+        return stub_->Reset(&ctx, req, &resp);
+      },
+      &retries_);
   if (!status.ok()) return server::ToAbslStatus(status);
   session_id_ = resp.session_id();
+  step_ = 0;
   return absl::OkStatus();
 }
 
 absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> executed_action,
                                                         const Observation& observation) {
-  grpc::ClientContext ctx;
-  if (options_.deadline.count() > 0) {
-    ctx.set_deadline(std::chrono::system_clock::now() + options_.deadline);
-  }
   v1::ObserveAndPlanRequest req;
   req.set_session_id(session_id_);
   if (executed_action.has_value()) req.set_executed_action(*executed_action);
+  req.set_expected_step(step_);
   server::ObservationToProto(observation, req.mutable_observation());
   v1::ObserveAndPlanResponse resp;
   const auto start = std::chrono::steady_clock::now();
-  const grpc::Status status = stub_->ObserveAndPlan(&ctx, req, &resp);
+  const grpc::Status status = WithRetries(
+      options_.retry,
+      [&] {
+        grpc::ClientContext ctx;
+        if (options_.deadline.count() > 0) {
+          ctx.set_deadline(std::chrono::system_clock::now() + options_.deadline);
+        }
+        return stub_->ObserveAndPlan(&ctx, req, &resp);
+      },
+      &retries_);
   round_trip_ms_.push_back(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   if (!status.ok()) return server::ToAbslStatus(status);
+  step_ = resp.observe().step();
   eval::Decision decision;
   decision.plan = server::PlanFromProto(resp.plan());
   decision.action = resp.plan().action();
@@ -65,11 +79,13 @@ absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> execu
 }
 
 absl::StatusOr<ParticleSet> RemoteController::Belief() {
-  grpc::ClientContext ctx;
   v1::GetBeliefRequest req;
   req.set_session_id(session_id_);
   v1::GetBeliefResponse resp;
-  const grpc::Status status = stub_->GetBelief(&ctx, req, &resp);
+  const grpc::Status status = WithRetries(options_.retry, [&] {
+    grpc::ClientContext ctx;
+    return stub_->GetBelief(&ctx, req, &resp);
+  });
   if (!status.ok()) return server::ToAbslStatus(status);
   return server::BeliefFromProto(resp);
 }

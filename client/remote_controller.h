@@ -3,7 +3,9 @@
 // vts-client runs the very episode loop and report of vts-eval with the decisions made remotely.
 // Reset → Reset RPC (the first creates the session, later ones restart it), Decide → one
 // ObserveAndPlan RPC, Belief → GetBelief. plan_ms is the server's belief update + search time; the
-// round trip of every Decide is kept separately for the service-overhead figure.
+// round trip of every Decide is kept separately for the service-overhead figure. Calls that fail
+// UNAVAILABLE or ABORTED are retried (retry.h); Decide sends expected_step, so a retry after a
+// lost reply or a replica's death gets the decision the session already made, never a second one.
 #pragma once
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "client/retry.h"
 #include "core/eval/controller.h"
 #include "vts/v1/planner.grpc.pb.h"
 
@@ -20,7 +23,8 @@ struct RemoteOptions {
   std::string model = "floor/oracle";
   v1::PlannerSettings settings;
   v1::TaskOverrides task;
-  std::chrono::milliseconds deadline{0};  // per Decide; 0: none
+  std::chrono::milliseconds deadline{0};  // per Decide attempt; 0: none
+  RetryPolicy retry;
 };
 
 class RemoteController final : public eval::Controller {
@@ -35,12 +39,15 @@ class RemoteController final : public eval::Controller {
 
   const std::string& session_id() const { return session_id_; }
   const std::vector<double>& round_trip_ms() const { return round_trip_ms_; }
+  int retries() const { return retries_; }
 
  private:
   std::shared_ptr<v1::PlannerService::StubInterface> stub_;
   RemoteOptions options_;
   std::string session_id_;
+  int step_ = 0;  // the session's step as last seen: expected_step of the next Decide
   std::vector<double> round_trip_ms_;
+  int retries_ = 0;
 };
 
 }  // namespace vts::client

@@ -19,13 +19,19 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/channel_credentials.h"
+#include "client/channel.h"
 #include "client/latency_stats.h"
 #include "client/remote_controller.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 
-ABSL_FLAG(std::string, server, "127.0.0.1:50051", "vts-server address");
+ABSL_FLAG(std::string, server, "127.0.0.1:50051",
+          "vts-server address: host:port, a list IP:PORT,IP:PORT (calls balanced round robin), or "
+          "a gRPC target such as dns:///name:port");
+ABSL_FLAG(int, max_retries, 8,
+          "retries of a call that failed UNAVAILABLE or ABORTED (exponential backoff; safe: "
+          "decisions carry expected_step)");
 ABSL_FLAG(std::string, domain, "floor",
           "domain simulated on the client: floor, lightdark or lightdark-occlusion");
 ABSL_FLAG(std::string, model, "oracle",
@@ -66,11 +72,15 @@ absl::Status Run() {
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
       client::ChannelCredentialsFromFlags();
   if (!credentials.ok()) return credentials.status();
-  std::shared_ptr<v1::PlannerService::StubInterface> stub =
-      v1::PlannerService::NewStub(grpc::CreateChannel(absl::GetFlag(FLAGS_server), *credentials));
+  remote.retry.max_retries = absl::GetFlag(FLAGS_max_retries);
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+      client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials);
+  if (!channel.ok()) return channel.status();
+  std::shared_ptr<v1::PlannerService::StubInterface> stub = v1::PlannerService::NewStub(*channel);
 
   std::vector<eval::EpisodeResult> results(episodes);
   std::vector<double> round_trips;
+  int retries = 0;
   std::atomic<int> next{0};
   std::mutex mutex;
   absl::Status first_error;
@@ -92,6 +102,7 @@ absl::Status Run() {
     std::lock_guard<std::mutex> lock(mutex);
     round_trips.insert(round_trips.end(), controller.round_trip_ms().begin(),
                        controller.round_trip_ms().end());
+    retries += controller.retries();
   };
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
@@ -105,9 +116,9 @@ absl::Status Run() {
                                  summary);
   std::cout << absl::StrFormat(
       "round trip ms: p50 %.3f  p90 %.3f  p99 %.3f   server plan ms p50 %.3f   service overhead "
-      "p50 %.3f ms\n",
+      "p50 %.3f ms   retries %d\n",
       rtt_p50, client::Percentile(round_trips, 90), client::Percentile(round_trips, 99),
-      summary.plan_ms_p50, overhead);
+      summary.plan_ms_p50, overhead, retries);
   const std::string json_path = absl::GetFlag(FLAGS_json);
   if (!json_path.empty()) {
     nlohmann::json config = {{"domain", domain_name},
@@ -125,7 +136,8 @@ absl::Status Run() {
                          {"round_trip_ms_p99", client::Percentile(round_trips, 99)},
                          {"server_plan_ms_p50", summary.plan_ms_p50},
                          {"overhead_ms_p50", overhead},
-                         {"decisions", round_trips.size()}};
+                         {"decisions", round_trips.size()},
+                         {"retries", retries}};
     return eval::WriteJson(json_path, report);
   }
   return absl::OkStatus();

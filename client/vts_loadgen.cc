@@ -27,6 +27,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/channel.h"
 #include "client/channel_credentials.h"
 #include "client/latency_histogram.h"
 #include "client/latency_stats.h"
@@ -38,7 +39,8 @@
 #include "server/proto_convert.h"
 #include "vts/v1/planner.grpc.pb.h"
 
-ABSL_FLAG(std::string, server, "127.0.0.1:50051", "vts-server address");
+ABSL_FLAG(std::string, server, "127.0.0.1:50051",
+          "vts-server address: host:port, a list IP:PORT,IP:PORT (round robin) or a gRPC target");
 ABSL_FLAG(std::string, model, "floor/oracle", "model name on the server");
 ABSL_FLAG(std::string, domain, "",
           "domain simulated here (floor, lightdark); empty: the model's domain from ListModels");
@@ -112,7 +114,9 @@ absl::StatusOr<std::string> ModelDomain(vts::v1::PlannerService::Stub& stub,
 
 // Codes after which the same step can be sent again: the server refused it before applying it.
 bool RetrySameStep(grpc::StatusCode code) {
-  return code == grpc::StatusCode::RESOURCE_EXHAUSTED || code == grpc::StatusCode::UNAVAILABLE;
+  // Safe for every code a retry can fix: the call carries expected_step.
+  return vts::client::IsRetryable(code) || code == grpc::StatusCode::RESOURCE_EXHAUSTED ||
+         code == grpc::StatusCode::DEADLINE_EXCEEDED;
 }
 
 void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerService::Stub& stub,
@@ -154,11 +158,14 @@ void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerSe
     session = reset_resp.session_id();
     Observation observation = env.Reset(reset.seed() ^ 0x5eed);
     std::optional<int> executed;
+    int session_step = 0;
     ++episode;
     while (true) {
       v1::ObserveAndPlanRequest req;
       req.set_session_id(session);
       if (executed.has_value()) req.set_executed_action(*executed);
+      // A retry after a lost reply is answered from the server's record, never applied twice.
+      req.set_expected_step(session_step);
       server::ObservationToProto(observation, req.mutable_observation());
       v1::ObserveAndPlanResponse resp;
       st = timed("ObserveAndPlan", [&] {
@@ -172,6 +179,7 @@ void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerSe
         if (!pacer.open_loop()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
         continue;
       }
+      session_step = resp.observe().step();
       eval::EnvironmentStep step = env.Step(resp.plan().action());
       if (step.done) break;
       executed = resp.plan().action();
@@ -209,10 +217,13 @@ absl::Status Run() {
   // One channel per 16 sessions: one HTTP/2 connection would serialize on a single TCP stream.
   std::vector<std::unique_ptr<vts::v1::PlannerService::Stub>> stubs;
   for (int i = 0; i < (concurrency + 15) / 16; ++i) {
-    grpc::ChannelArguments args;
-    args.SetInt("grpc.channel_id", i);  // distinct args → distinct connections
-    stubs.push_back(vts::v1::PlannerService::NewStub(
-        grpc::CreateCustomChannel(absl::GetFlag(FLAGS_server), *credentials, args)));
+    // Distinct channel ids → distinct connections.
+    auto channel = vts::client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, i);
+    if (!channel.ok()) {
+      std::fprintf(stderr, "vts-loadgen: %s\n", channel.status().ToString().c_str());
+      return 1;
+    }
+    stubs.push_back(vts::v1::PlannerService::NewStub(*channel));
   }
   const std::string model = absl::GetFlag(FLAGS_model);
   std::string domain_name = absl::GetFlag(FLAGS_domain);

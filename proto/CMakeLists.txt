@@ -5,7 +5,8 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
 find_program(VTS_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
-set(VTS_PROTO_FILES vts/v1/planner.proto grpc/health/v1/health.proto)
+set(VTS_PROTO_FILES vts/v1/planner.proto vts/internal/v1/session_snapshot.proto
+                    grpc/health/v1/health.proto)
 set(VTS_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${VTS_PROTO_OUT})
 

@@ -11,16 +11,23 @@ target_link_libraries(vts_service_convert
   PUBLIC vts_core vts_proto opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE vts_warnings)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
+
 add_library(vts_server
   command_line.cc
   auth.cc
   grpc_server.cc
   log.cc
+  memory_session_store.cc
   metrics.cc
   metrics_http.cc
   model_registry.cc
   planning_service.cc
+  redis_client.cc
+  redis_session_store.cc
   session_ops.cc
+  session_snapshot.cc
   session_store.cc
   worker_pool.cc
 )
@@ -28,6 +35,7 @@ target_link_libraries(vts_server
   PUBLIC vts_service_convert vts_models vts_proto gRPC::grpc++ gRPC::grpc++_reflection
          prometheus-cpp::core
          Threads::Threads
+  PRIVATE PkgConfig::HIREDIS
   PRIVATE vts_warnings absl::str_format)
 
 add_executable(vts-server main.cc)

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <vector>
+#include <thread>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -25,6 +26,7 @@
 #include "server/log.h"
 #include "server/metrics_http.h"
 #include "server/planning_service.h"
+#include "server/redis_session_store.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "host:port to serve gRPC on (port 0: any)");
 ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<version>/)");
@@ -53,6 +55,11 @@ ABSL_FLAG(std::string, tls_client_ca_file, "",
 ABSL_FLAG(std::string, auth_tokens_file, "",
           "file of `token tenant` lines; set: every RPC but health needs `authorization: Bearer "
           "<token>` (reloaded on SIGHUP)");
+ABSL_FLAG(std::string, session_store, "memory",
+          "where sessions live: 'memory' (this process) or redis://HOST:PORT[/DB], shared by "
+          "replicas so that any of them serves any session");
+ABSL_FLAG(std::string, session_key_prefix, "vts:",
+          "prefix of every Redis key (several fleets may share one Redis)");
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
 
 namespace {
@@ -84,15 +91,15 @@ void WaitForSessionsToEnd(vts::server::PlanningService& service, const sigset_t&
       std::chrono::steady_clock::now() + FlagMs(absl::GetFlag(FLAGS_drain_sessions_s));
   const timespec poll{0, 50'000'000};
   while (std::chrono::steady_clock::now() < until) {
-    const int live = service.sessions().size();
+    const int live = service.sessions().Count().value_or(0);
     if (live == 0) return;
     if (sigtimedwait(&stop_signals, nullptr, &poll) > 0) {
       Log("draining", absl::StrCat("second signal; ", live, " live sessions end now"));
       return;
     }
   }
-  Log("draining",
-      absl::StrCat("session grace over; ", service.sessions().size(), " live sessions end now"));
+  Log("draining", absl::StrCat("session grace over; ", service.sessions().Count().value_or(0),
+                               " live sessions end now"));
 }
 
 absl::Status Run() {
@@ -118,7 +125,20 @@ absl::Status Run() {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");
   }
-  auto service = std::make_unique<PlanningService>(options);
+  StoreFactory make_store;
+  const std::string store_flag = absl::GetFlag(FLAGS_session_store);
+  if (store_flag != "memory") {
+    absl::StatusOr<RedisAddress> redis = RedisAddress::Parse(store_flag);
+    if (!redis.ok()) return redis.status();
+    make_store = [redis = *redis, options](SessionAgentFactory make_agent) {
+      return std::make_unique<RedisSessionStore>(redis, absl::GetFlag(FLAGS_session_key_prefix),
+                                                 options.max_sessions, options.idle_timeout,
+                                                 std::move(make_agent));
+    };
+  }
+  const bool shared_store = static_cast<bool>(make_store);
+  auto service = std::make_unique<PlanningService>(options, std::move(make_store));
+  Log("sessions", shared_store ? store_flag : "in memory");
 
   GrpcServerOptions grpc_options;
   grpc_options.address = absl::GetFlag(FLAGS_listen);
@@ -162,7 +182,24 @@ absl::Status Run() {
     return absl::Status(st.code(), absl::StrCat("--models '", absl::GetFlag(FLAGS_models), "': ",
                                                 st.message()));
   }
-  running->SetServing(true);
+  // Health follows the session store: NOT_SERVING while it cannot be reached, SERVING again by
+  // itself when it is back.
+  std::atomic<bool> stopping{false};
+  std::thread store_watch([&] {
+    bool serving = false;
+    while (!stopping.load()) {
+      const absl::Status healthy = service->sessions().Healthy();
+      if (healthy.ok() != serving) {
+        serving = healthy.ok();
+        if (!stopping.load()) running->SetServing(serving);
+        Log(serving ? "store_ok" : "store_unavailable",
+            serving ? store_flag : std::string(healthy.message()));
+      }
+      for (int i = 0; i < 10 && !stopping.load(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
+  });
   Log("serving",
       absl::StrCat(
           "models warmed in ",
@@ -183,9 +220,12 @@ absl::Status Run() {
     }
   }
   Log("draining", absl::StrCat("signal ", signal_number));
+  stopping = true;
+  store_watch.join();
   running->SetServing(false);
   service->StartDraining();
-  WaitForSessionsToEnd(*service, stop_signals);
+  // Sessions in a shared store outlive this replica: the others go on serving them.
+  if (!shared_store) WaitForSessionsToEnd(*service, stop_signals);
   // Further stop signals must not end the process half-way through its drain (a thread that
   // gRPC's or the metrics server's libraries started could receive them).
   signal(SIGTERM, SIG_IGN);

@@ -1,31 +1,47 @@
 // File: planning_service.cc
-// Handlers of vts.v1.PlannerService. Each one validates what it can on the gRPC thread (cheap,
-// never blocking), looks up the session, and queues the rest on the worker pool; the worker takes
-// the session mutex (calls on one session wait for each other, see session_store.h), converts an
-// observation against the session's model (an image must have its shape before it is decoded),
-// calls the Agent through session_ops and finishes the call. A call that fails validation changes
-// nothing.
+// Handlers of vts.v1.PlannerService. Each one checks what it can on the gRPC thread (cheap, never
+// blocking: readiness, the request's own fields) and queues the rest on the worker pool; the
+// worker leases the session from the store (calls on one session wait for each other on a
+// replica, and lose with ABORTED across replicas, see session_store.h), converts an observation
+// against the session's model (an image must have its shape before it is decoded), calls the
+// Agent through session_ops, commits what changed and finishes the call. A call that fails
+// changes nothing.
 #include "server/planning_service.h"
 
 #include "absl/strings/str_cat.h"
 #include "core/agent/tuned_options.h"
+#include "core/util/status_macros.h"
 #include "server/auth.h"
 #include "server/call.h"
 #include "server/log.h"
+#include "server/memory_session_store.h"
 #include "server/proto_convert.h"
 #include "server/session_ops.h"
 #include "wire/client_text.h"
 
 namespace vts::server {
+namespace {
+
+}  // namespace
 
 PlanningService::PlanningService(ServiceOptions options)
-    : options_(options),
-      store_(options.max_sessions, options.idle_timeout),
-      pool_(options.workers, options.queue_capacity) {
-  store_.on_size_changed = [this](int n) { metrics_.SetActiveSessions(n); };
-  store_.on_expired = [this](int n) { metrics_.AddExpiredSessions(n); };
-  store_.on_rejected = [this] { metrics_.AddRejectedSession(); };
-  store_.StartExpiry();
+    : PlanningService(options, nullptr) {}
+
+PlanningService::PlanningService(ServiceOptions options, StoreFactory make_store)
+    : options_(options), pool_(options.workers, options.queue_capacity) {
+  SessionAgentFactory make_agent = [this](const std::string& model,
+                                          const v1::PlannerSettings& settings,
+                                          const v1::FilterSettings& filter,
+                                          const domain::TaskOverrides& task) {
+    return MakeAgent(model, settings, filter, task, 0);
+  };
+  store_ = make_store ? make_store(std::move(make_agent))
+                      : std::make_unique<MemorySessionStore>(options.max_sessions,
+                                                             options.idle_timeout);
+  store_->on_size_changed = [this](int n) { metrics_.SetActiveSessions(n); };
+  store_->on_expired = [this](int n) { metrics_.AddExpiredSessions(n); };
+  store_->on_rejected = [this] { metrics_.AddRejectedSession(); };
+  store_->StartExpiry();
 }
 
 PlanningService::~PlanningService() { pool_.Shutdown(); }
@@ -63,8 +79,7 @@ bool PlanningService::Admit(const grpc::CallbackServerContext& ctx, Call* call) 
     call->Done(tenant.status());
     return false;
   }
-  // TODO(lead's store): sessions are not yet owned by a tenant; until then a token admits to
-  // every session, and per-tenant caps do not exist.
+  // The tenant owns the sessions it creates: the stores answer NOT_FOUND to any other tenant.
   call->set_tenant(std::move(*tenant));
   return true;
 }
@@ -74,11 +89,19 @@ absl::Status PlanningService::CheckReady() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::shared_ptr<Session>> PlanningService::Lookup(const std::string& id) {
-  if (absl::Status st = CheckReady(); !st.ok()) return st;
-  if (id.empty()) return absl::InvalidArgumentError("session_id: is empty");
-  if (absl::Status st = wire::CheckNameLength("session_id", id); !st.ok()) return st;
-  return store_.Get(id);
+absl::StatusOr<std::unique_ptr<agent::Agent>> PlanningService::MakeAgent(
+    const std::string& model, const v1::PlannerSettings& settings,
+    const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) const {
+  absl::StatusOr<const ModelEntry*> entry = registry_.Find(model);
+  if (!entry.ok()) {
+    // A stored session of a model this replica does not host: another replica may.
+    return absl::UnavailableError(
+        absl::StrCat("this replica does not host model '", model, "'"));
+  }
+  VTS_ASSIGN_OR_RETURN(
+      agent::AgentOptions options,
+      ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name)));
+  return MakeSessionAgent(**entry, task, options, seed);
 }
 
 void PlanningService::Submit(
@@ -98,6 +121,13 @@ void PlanningService::Submit(
   }
 }
 
+// Checks on the gRPC thread, before anything queues.
+absl::Status PlanningService::CheckSessionCall(const std::string& session_id) const {
+  VTS_RETURN_IF_ERROR(CheckReady());
+  if (session_id.empty()) return absl::InvalidArgumentError("session_id: is empty");
+  return wire::CheckNameLength("session_id", session_id);
+}
+
 grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ctx,
                                                  const v1::ResetRequest* req,
                                                  v1::ResetResponse* resp) {
@@ -107,59 +137,118 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   if (st.ok()) st = wire::CheckNameLength("model", req->model());
   if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
   absl::StatusOr<const ModelEntry*> entry = absl::UnknownError("");
-  absl::StatusOr<agent::AgentOptions> options = absl::UnknownError("");
   absl::StatusOr<domain::TaskOverrides> task = absl::UnknownError("");
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
   if (st.ok()) call->set_model(req->model());
   if (st.ok()) {
-    options = ApplySettings(req->settings(), agent::TunedAgentOptions((*entry)->domain_name),
-                            /*allow_filter=*/true, "settings");
-    st = options.status();
+    st = ApplySettings(req->settings(), req->filter(),
+                       agent::TunedAgentOptions((*entry)->domain_name))
+             .status();
   }
   if (st.ok()) st = (task = TaskFromProto(req->task(), "task")).status();
-  std::shared_ptr<Session> existing;
-  if (st.ok() && !req->session_id().empty()) {
-    absl::StatusOr<std::shared_ptr<Session>> found = store_.Get(req->session_id());
-    st = found.status();
-    if (found.ok()) existing = *found;
-  } else if (st.ok() && draining_) {
+  const bool restart = !req->session_id().empty();
+  if (st.ok() && !restart && draining_) {
     st = absl::UnavailableError("the server is draining and accepts no new sessions");
-  } else if (st.ok()) {
-    st = store_.CheckRoom();
+  } else if (st.ok() && !restart) {
+    st = store_->CheckRoom();
   }
   if (!st.ok()) {
     call->Done(st);
     return call;
   }
-  Submit(call,
-         [this, call, req, resp, entry = *entry, options = *options, task = *task, existing](
-             planner::PlannerWorkspace&, std::chrono::microseconds) -> absl::Status {
-           absl::StatusOr<std::unique_ptr<agent::Agent>> agent =
-               MakeSessionAgent(*entry, task, options, req->seed());
-           if (!agent.ok()) return agent.status();
-           const domain::DomainSpec& spec = (*agent)->domain().spec();
-           std::string id;
-           if (existing != nullptr) {
-             std::lock_guard<std::mutex> lock(existing->mutex);
-             existing->agent = std::move(*agent);
-             existing->model = entry->name;
-             id = existing->id;
-           } else {
-             absl::StatusOr<std::shared_ptr<Session>> created =
-                 store_.Create(entry->name, std::move(*agent));
-             if (!created.ok()) return created.status();
-             id = (*created)->id;
-             call->set_session(id);
-           }
-           resp->set_session_id(id);
-           resp->set_model(entry->name);
-           resp->set_domain(spec.name);
-           resp->set_num_actions(spec.num_actions);
-           resp->set_observation_dim(spec.observation_dim);
-           SettingsToProto(options, resp->mutable_settings());
-           return absl::OkStatus();
-         });
+  Submit(call, [this, ctx, call, req, resp, restart, task = *task](
+                   planner::PlannerWorkspace&, std::chrono::microseconds) -> absl::Status {
+    VTS_ASSIGN_OR_RETURN(
+        std::unique_ptr<agent::Agent> agent,
+        MakeAgent(req->model(), req->settings(), req->filter(), task, req->seed()));
+    const std::string& tenant = call->tenant();
+    std::optional<SessionLease> lease;
+    if (restart) {
+      VTS_ASSIGN_OR_RETURN(lease, store_->Acquire(req->session_id(), tenant));
+      Session& session = **lease;
+      session.model = req->model();
+      session.task = task;
+      session.agent = std::move(agent);
+      session.last_call.reset();
+      VTS_RETURN_IF_ERROR(store_->Commit(*lease));
+    } else {
+      Session session;
+      session.tenant = tenant;
+      session.model = req->model();
+      session.task = task;
+      session.agent = std::move(agent);
+      VTS_ASSIGN_OR_RETURN(lease, store_->Create(std::move(session)));
+      call->set_session((*lease)->id);
+    }
+    const Session& session = **lease;
+    const domain::DomainSpec& spec = session.agent->domain().spec();
+    resp->set_session_id(session.id);
+    resp->set_model(session.model);
+    resp->set_domain(spec.name);
+    resp->set_num_actions(spec.num_actions);
+    resp->set_observation_dim(spec.observation_dim);
+    SettingsToProto(session.agent->options().planner, resp->mutable_settings());
+    FilterSettingsToProto(session.agent->options().filter, resp->mutable_filter());
+    return absl::OkStatus();
+  });
   return call;
+}
+
+// Observe and ObserveAndPlan: the belief update, the plan when `plan` is given, the safe-retry
+// record, and one commit of it all.
+absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call* call,
+                                          const google::protobuf::Message& request,
+                                          const std::string& session_id,
+                                          std::optional<int> executed_action, bool reobserve,
+                                          std::optional<int> expected_step,
+                                          const v1::Observation& observation_proto,
+                                          const v1::PlannerSettings* settings,
+                                          planner::PlannerWorkspace& ws,
+                                          std::chrono::microseconds waited,
+                                          google::protobuf::Message* whole_resp,
+                                          const ResponseParts& parts) {
+  VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(session_id, call->tenant()));
+  call->set_model(lease->model);
+  Session& session = *lease;
+  // Nothing changes before the deadline, the settings and the retry record are checked.
+  VTS_RETURN_IF_ERROR(CheckStillWanted(ctx->deadline(), call->cancelled()));
+  // Decoded here, on the lease: the image must have the session's model's shape.
+  VTS_ASSIGN_OR_RETURN(const Observation observation,
+                       ObservationFromProto(observation_proto, session.agent->domain().spec()));
+  const uint64_t fingerprint = expected_step.has_value() ? RequestFingerprint(request) : 0;
+  if (expected_step.has_value()) {
+    VTS_ASSIGN_OR_RETURN(std::optional<std::string> stored,
+                         CheckExpectedStep(session, *expected_step, fingerprint));
+    if (stored.has_value()) {
+      if (!whole_resp->ParseFromString(*stored)) {
+        return absl::DataLossError("the stored response of the retried call cannot be read");
+      }
+      parts.observe()->set_replayed(true);
+      return absl::OkStatus();
+    }
+  }
+  VTS_ASSIGN_OR_RETURN(
+      const std::optional<int> move,
+      ExecutedMove(session.agent->has_observation(), executed_action, reobserve));
+  std::optional<PlanSetup> setup;
+  if (settings != nullptr) {
+    VTS_ASSIGN_OR_RETURN(setup,
+                         PreparePlan(session, *settings, ctx->deadline(), call->cancelled()));
+  }
+  VTS_RETURN_IF_ERROR(
+      ObserveLocked(session, move, observation, metrics_, parts.observe()));
+  absl::Status planned = absl::OkStatus();
+  if (setup.has_value()) {
+    v1::PlanResponse* plan = parts.plan();
+    plan->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
+    planned = PlanLocked(session, std::move(*setup), ws, metrics_, plan);
+  }
+  if (expected_step.has_value() && planned.ok()) {
+    session.last_call = AppliedCall{*expected_step, fingerprint, whole_resp->SerializeAsString()};
+  }
+  // The observation stays applied even when the plan failed, as on a single replica.
+  VTS_RETURN_IF_ERROR(store_->Commit(lease));
+  return planned;
 }
 
 grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* ctx,
@@ -167,46 +256,18 @@ grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* 
                                                    v1::ObserveResponse* resp) {
   Call* call = new Call("Observe", req->session_id(), metrics_, options_.log_requests);
   if (!Admit(*ctx, call)) return call;
-  absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  if (!session.ok()) {
-    call->Done(session.status());
+  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
+    call->Done(st);
     return call;
   }
-  Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace&,
-                                                                std::chrono::microseconds) {
-    std::lock_guard<std::mutex> lock(session->mutex);
-    call->set_model(session->model);
-    if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
-    // Decoded here, under the lock: the image must have the session's model's shape.
-    absl::StatusOr<Observation> observation =
-        ObservationFromProto(req->observation(), session->agent->domain().spec());
-    if (!observation.ok()) return observation.status();
-    absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
-    if (!action.ok()) return action.status();
-    return ObserveLocked(*session, *action, *observation, metrics_, resp);
-  });
-  return call;
-}
-
-grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx,
-                                                const v1::PlanRequest* req,
-                                                v1::PlanResponse* resp) {
-  Call* call = new Call("Plan", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  if (!session.ok()) {
-    call->Done(session.status());
-    return call;
-  }
-  Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace& ws,
-                                                                std::chrono::microseconds waited) {
-    std::lock_guard<std::mutex> lock(session->mutex);
-    call->set_model(session->model);
-    absl::StatusOr<PlanSetup> setup =
-        PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
-    if (!setup.ok()) return setup.status();
-    resp->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
-    return PlanLocked(*session, std::move(*setup), ws, metrics_, resp);
+  Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
+                                            std::chrono::microseconds waited) {
+    std::optional<int> action, expected;
+    if (req->has_executed_action()) action = req->executed_action();
+    if (req->has_expected_step()) expected = req->expected_step();
+    return ObserveWork(ctx, call, *req, req->session_id(), action, req->reobserve(), expected,
+                       req->observation(), nullptr,
+                       ws, waited, resp, {[resp] { return resp; }, nullptr});
   });
   return call;
 }
@@ -216,30 +277,42 @@ grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerCo
                                                           v1::ObserveAndPlanResponse* resp) {
   Call* call = new Call("ObserveAndPlan", req->session_id(), metrics_, options_.log_requests);
   if (!Admit(*ctx, call)) return call;
-  absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  if (!session.ok()) {
-    call->Done(session.status());
+  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
+    call->Done(st);
     return call;
   }
-  Submit(call, [this, ctx, call, req, resp, session = *session](planner::PlannerWorkspace& ws,
-                                                                std::chrono::microseconds waited) {
-    std::lock_guard<std::mutex> lock(session->mutex);
-    call->set_model(session->model);
-    // Observation, settings and deadline are checked before the belief changes.
-    if (absl::Status st = CheckStillWanted(ctx->deadline(), call->cancelled()); !st.ok()) return st;
-    absl::StatusOr<Observation> observation =
-        ObservationFromProto(req->observation(), session->agent->domain().spec());
-    if (!observation.ok()) return observation.status();
-    absl::StatusOr<PlanSetup> setup =
-        PreparePlan(*session, req->settings(), ctx->deadline(), call->cancelled());
-    if (!setup.ok()) return setup.status();
-    absl::StatusOr<std::optional<int>> action = ExecutedMove(*session, *req);
-    if (!action.ok()) return action.status();
-    absl::Status st =
-        ObserveLocked(*session, *action, *observation, metrics_, resp->mutable_observe());
-    if (!st.ok()) return st;
-    resp->mutable_plan()->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
-    return PlanLocked(*session, std::move(*setup), ws, metrics_, resp->mutable_plan());
+  Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
+                                            std::chrono::microseconds waited) {
+    std::optional<int> action, expected;
+    if (req->has_executed_action()) action = req->executed_action();
+    if (req->has_expected_step()) expected = req->expected_step();
+    return ObserveWork(ctx, call, *req, req->session_id(), action, req->reobserve(), expected,
+                       req->observation(), &req->settings(), ws, waited, resp,
+                       {[resp] { return resp->mutable_observe(); },
+                        [resp] { return resp->mutable_plan(); }});
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx,
+                                                const v1::PlanRequest* req,
+                                                v1::PlanResponse* resp) {
+  Call* call = new Call("Plan", req->session_id(), metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
+  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
+    call->Done(st);
+    return call;
+  }
+  Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
+                                            std::chrono::microseconds waited) -> absl::Status {
+    VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(req->session_id(), call->tenant()));
+    call->set_model(lease->model);
+    VTS_ASSIGN_OR_RETURN(PlanSetup setup,
+                         PreparePlan(*lease, req->settings(), ctx->deadline(), call->cancelled()));
+    resp->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
+    VTS_RETURN_IF_ERROR(PlanLocked(*lease, std::move(setup), ws, metrics_, resp));
+    // A plan draws from the session's random state; later decisions depend on it.
+    return store_->Commit(lease);
   });
   return call;
 }
@@ -249,11 +322,14 @@ grpc::ServerUnaryReactor* PlanningService::CloseSession(grpc::CallbackServerCont
                                                         v1::CloseSessionResponse* resp) {
   Call* call = new Call("CloseSession", req->session_id(), metrics_, options_.log_requests);
   if (!Admit(*ctx, call)) return call;
-  absl::Status st = CheckReady();
-  // Closing only unlinks the session; a call in flight keeps its shared_ptr and completes.
-  if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
-  if (st.ok()) st = store_.Close(req->session_id());
-  call->Done(st);
+  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
+    call->Done(st);
+    return call;
+  }
+  // On a worker: closing waits for a call in flight on the session (memory) or for Redis.
+  Submit(call, [this, call, req](planner::PlannerWorkspace&, std::chrono::microseconds) {
+    return store_->Close(req->session_id(), call->tenant());
+  });
   return call;
 }
 
@@ -262,14 +338,14 @@ grpc::ServerUnaryReactor* PlanningService::GetBelief(grpc::CallbackServerContext
                                                      v1::GetBeliefResponse* resp) {
   Call* call = new Call("GetBelief", req->session_id(), metrics_, options_.log_requests);
   if (!Admit(*ctx, call)) return call;
-  absl::StatusOr<std::shared_ptr<Session>> session = Lookup(req->session_id());
-  if (!session.ok()) {
-    call->Done(session.status());
+  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
+    call->Done(st);
     return call;
   }
-  Submit(call, [resp, session = *session](planner::PlannerWorkspace&, std::chrono::microseconds) {
-    std::lock_guard<std::mutex> lock(session->mutex);
-    BeliefToProto(session->agent->belief(), resp);
+  Submit(call, [this, call, req, resp](planner::PlannerWorkspace&,
+                                      std::chrono::microseconds) -> absl::Status {
+    VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(req->session_id(), call->tenant()));
+    BeliefToProto(lease->agent->belief(), resp);
     return absl::OkStatus();
   });
   return call;

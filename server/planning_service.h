@@ -1,9 +1,9 @@
 // File: planning_service.h
 // PlanningService: the vts.v1.PlannerService on gRPC's callback API. Handlers only convert and
-// validate, look up the session and hand the work to the WorkerPool (or finish RESOURCE_EXHAUSTED
-// when its queue is full); workers lock the session, build a StopCondition from the client
-// deadline, the time budget and cancellation, call the Agent, convert and Finish. Nothing here
-// plans or touches particles: that is core/agent. Status codes: docs/service.md.
+// validate and hand the work to the WorkerPool (or finish RESOURCE_EXHAUSTED when its queue is
+// full); workers lease the session from the SessionStore, build a StopCondition from the client
+// deadline, the time budget and cancellation, call the Agent, commit, convert and Finish. Nothing
+// here plans or touches particles: that is core/agent. Status codes: docs/service.md.
 #pragma once
 
 #include <atomic>
@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
+#include "server/session_snapshot.h"
 #include "server/session_store.h"
 #include "server/worker_pool.h"
 #include "vts/v1/planner.grpc.pb.h"
@@ -38,9 +39,14 @@ struct ServiceOptions {
 
 class Call;
 
+// Makes the session store once the service can build agents (the Redis store restores sessions
+// with them); null: sessions in memory.
+using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFactory)>;
+
 class PlanningService final : public v1::PlannerService::CallbackService {
  public:
   explicit PlanningService(ServiceOptions options);
+  PlanningService(ServiceOptions options, StoreFactory make_store);
   ~PlanningService() override;
 
   // Loads and warms every source, then accepts sessions. Until it returns OK every session RPC is
@@ -54,7 +60,7 @@ class PlanningService final : public v1::PlannerService::CallbackService {
   void Shutdown() { pool_.Shutdown(); }
 
   ServiceMetrics& metrics() { return metrics_; }
-  SessionStore& sessions() { return store_; }
+  SessionStore& sessions() { return *store_; }
 
   grpc::ServerUnaryReactor* Reset(grpc::CallbackServerContext* ctx, const v1::ResetRequest* req,
                                   v1::ResetResponse* resp) override;
@@ -77,10 +83,34 @@ class PlanningService final : public v1::PlannerService::CallbackService {
 
  private:
   friend class Call;
+
+// Makes the session store once the service can build agents (the Redis store restores sessions
+// with them); null: sessions in memory.
+using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFactory)>;
   absl::Status CheckReady() const;
   // False (and the call finished UNAUTHENTICATED) when tokens are required and missing or wrong.
   bool Admit(const grpc::CallbackServerContext& ctx, Call* call);
-  absl::StatusOr<std::shared_ptr<Session>> Lookup(const std::string& id);
+  absl::Status CheckSessionCall(const std::string& session_id) const;
+  // A fresh agent for a model this replica hosts, as Reset makes it (and as a stored session is
+  // rebuilt before its state is restored).
+  absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(const std::string& model,
+                                                          const v1::PlannerSettings& settings,
+                                                          const v1::FilterSettings& filter,
+                                                          const domain::TaskOverrides& task,
+                                                          uint64_t seed) const;
+  // Where Observe and ObserveAndPlan write; functions because parsing a replayed response
+  // replaces the sub-messages.
+  struct ResponseParts {
+    std::function<v1::ObserveResponse*()> observe;
+    std::function<v1::PlanResponse*()> plan;  // null for Observe
+  };
+  absl::Status ObserveWork(grpc::CallbackServerContext* ctx, Call* call,
+                           const google::protobuf::Message& request, const std::string& session_id,
+                           std::optional<int> executed_action, bool reobserve,
+                           std::optional<int> expected_step,
+                           const v1::Observation& observation, const v1::PlannerSettings* settings,
+                           planner::PlannerWorkspace& ws, std::chrono::microseconds waited,
+                           google::protobuf::Message* whole_resp, const ResponseParts& parts);
   // Queues `work` (run on a worker, returning the call's final status) or finishes the call with
   // RESOURCE_EXHAUSTED at once.
   void Submit(
@@ -90,7 +120,7 @@ class PlanningService final : public v1::PlannerService::CallbackService {
   ServiceOptions options_;
   ServiceMetrics metrics_;
   ModelRegistry registry_;  // immutable once ready_
-  SessionStore store_;
+  std::unique_ptr<SessionStore> store_;
   WorkerPool pool_;
   std::atomic<bool> ready_{false};
   std::atomic<bool> draining_{false};

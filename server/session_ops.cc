@@ -5,9 +5,14 @@
 // use.
 #include "server/session_ops.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/message.h>
+
 #include "absl/strings/str_cat.h"
 #include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
+#include "server/digest.h"
 #include "server/proto_convert.h"
 
 namespace vts::server {
@@ -69,8 +74,8 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
                                       const std::atomic<bool>* cancelled) {
   PlanSetup setup;
   if (HasSettings(settings)) {
-    VTS_ASSIGN_OR_RETURN(setup.override_options, ApplySettings(settings, session.agent->options(),
-                                                               /*allow_filter=*/false, "settings"));
+    VTS_ASSIGN_OR_RETURN(setup.override_options,
+                         ApplyPlannerSettings(settings, session.agent->options().planner));
   }
   setup.stop.WithCancelFlag(cancelled);
   if (deadline != std::chrono::system_clock::time_point::max()) {
@@ -95,6 +100,38 @@ absl::StatusOr<std::optional<int>> ExecutedMove(bool has_first_observation,
         "to update the belief without a move");
   }
   return executed_action;
+}
+
+uint64_t RequestFingerprint(const google::protobuf::Message& request) {
+  std::unique_ptr<google::protobuf::Message> copy(request.New());
+  copy->CopyFrom(request);
+  if (const auto* field = copy->GetDescriptor()->FindFieldByName("session_id")) {
+    copy->GetReflection()->ClearField(copy.get(), field);
+  }
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream stream(&bytes);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    copy->SerializeToCodedStream(&coded);
+  }
+  return Fnv1a64(bytes);
+}
+
+absl::StatusOr<std::optional<std::string>> CheckExpectedStep(const Session& session,
+                                                            int expected_step,
+                                                            uint64_t fingerprint) {
+  if (session.last_call.has_value() && session.last_call->expected_step == expected_step &&
+      session.last_call->fingerprint == fingerprint) {
+    return session.last_call->response;
+  }
+  const int step = session.agent->belief().step;
+  if (step != expected_step) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "expected_step is ", expected_step, " but the session is at step ", step,
+        "; this call was not applied (GetBelief tells the session's state)"));
+  }
+  return std::nullopt;
 }
 
 absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
@@ -123,16 +160,11 @@ absl::Status PlanLocked(Session& session, PlanSetup setup, planner::PlannerWorks
     return absl::FailedPreconditionError(
         "Plan called before the first observation; send Observe (or ObserveAndPlan) first");
   }
-  std::optional<planner::PlannerOptions> restore;
-  if (setup.override_options.has_value()) {
-    restore = agent.options().planner;
-    VTS_RETURN_IF_ERROR(agent.SetPlannerOptions(setup.override_options->planner));
-  }
   models::InferenceClock::Take();
-  absl::StatusOr<planner::PlanResult> plan = agent.Plan(setup.stop, workspace);
+  absl::StatusOr<planner::PlanResult> plan = agent.Plan(
+      setup.stop, workspace,
+      setup.override_options.has_value() ? &*setup.override_options : nullptr);
   const double inference = Seconds(models::InferenceClock::Take());
-  // The override is for this decision only; the saved options were valid, so this cannot fail.
-  if (restore.has_value()) agent.SetPlannerOptions(*restore).IgnoreError();
   if (!plan.ok()) return plan.status();
   metrics.ObserveTreeSearch(std::chrono::duration<double>(plan->elapsed).count());
   metrics.ObserveNetworkInference(inference);

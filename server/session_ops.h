@@ -12,8 +12,12 @@
 #include "core/domain/domain_factory.h"
 #include "server/metrics.h"
 #include "server/model_registry.h"
-#include "server/session_store.h"
+#include "server/session.h"
 #include "vts/v1/planner.pb.h"
+
+namespace google::protobuf {
+class Message;
+}
 
 namespace vts::server {
 
@@ -25,7 +29,7 @@ absl::StatusOr<std::unique_ptr<agent::Agent>> MakeSessionAgent(const ModelEntry&
 
 // What a plan needs, checked before anything changes.
 struct PlanSetup {
-  std::optional<agent::AgentOptions> override_options;  // this decision only
+  std::optional<planner::PlannerOptions> override_options;  // this decision only
   StopCondition stop;
 };
 
@@ -60,6 +64,16 @@ absl::StatusOr<std::optional<int>> ExecutedMove(const Session& session,
 }
 
 // Session mutex held by the caller.
+// Safe retries. A stable 64-bit digest of `request` (serialized deterministically with its
+// session_id cleared; digest.h, so every replica computes the same value).
+uint64_t RequestFingerprint(const google::protobuf::Message& request);
+// With expected_step set: the stored response when `session` already applied this very call,
+// FAILED_PRECONDITION when the session is at another step, nullopt when the call is to be applied.
+absl::StatusOr<std::optional<std::string>> CheckExpectedStep(const Session& session,
+                                                            int expected_step,
+                                                            uint64_t fingerprint);
+
+// The caller holds the session's lease.
 absl::Status ObserveLocked(Session& session, std::optional<int> executed_action,
                            const Observation& observation, ServiceMetrics& metrics,
                            v1::ObserveResponse* response);

@@ -1,77 +1,92 @@
 // File: session_store.h
-// SessionStore: session id → Session {mutex, Agent, last use}, with a cap on live sessions and idle
-// expiry. Ordering per session: a call holds Session::mutex for its whole belief update / plan, so
-// calls on one session run one at a time, in the order their workers acquire the mutex; a later
-// call WAITS (on a worker thread) rather than being rejected, which keeps a client that pipelines
-// Observe and Plan correct. Expiry never removes a session whose mutex is held.
+// SessionStore: where sessions live between calls, behind one interface with two implementations
+// (memory_session_store.h, the embedded default; redis_session_store.h, shared by replicas).
+//
+// A call checks a session out with Acquire, which returns a SessionLease: exclusive use of the
+// session on this replica until the lease ends (other calls on it wait, in the order they came).
+// A call that changed the session ends with Commit; one that did not simply drops the lease.
+// Across replicas, Commit is a compare-and-set on the session's version: of two calls that
+// applied to the same version, the second fails ABORTED and its change is discarded, so no
+// observation is ever applied twice (docs/scaling.md).
+//
+// Errors: NOT_FOUND for an unknown, closed, expired or other tenant's session (the same message,
+// so ids cannot be probed); RESOURCE_EXHAUSTED at the session cap; DATA_LOSS for a stored session
+// that cannot be read back; UNAVAILABLE while the backing store cannot be reached.
 #pragma once
 
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
+#include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 
 #include "absl/status/statusor.h"
-#include "core/agent/agent.h"
+#include "server/session.h"
 
 namespace vts::server {
 
-struct Session {
-  std::string id;
-  std::mutex mutex;  // guards everything below
-  std::string model;
-  std::unique_ptr<agent::Agent> agent;
-  // Steady-clock ticks of the last use; atomic so that expiry can read it without the mutex.
-  std::atomic<int64_t> last_use{0};
-  void Touch() { last_use = std::chrono::steady_clock::now().time_since_epoch().count(); }
+// A session as a store keeps it on this replica: the value, its lock, and the store version the
+// value corresponds to (0: unknown, reload before use).
+struct SessionSlot {
+  std::mutex mutex;  // held by the lease; guards everything below
+  Session session;
+  uint64_t version = 0;
+  bool closed = false;
+};
+
+class SessionLease {
+ public:
+  SessionLease(std::shared_ptr<SessionSlot> slot, std::unique_lock<std::mutex> lock)
+      : slot_(std::move(slot)), lock_(std::move(lock)) {}
+  SessionLease(SessionLease&&) = default;
+  SessionLease& operator=(SessionLease&&) = default;
+
+  Session& operator*() const { return slot_->session; }
+  Session* operator->() const { return &slot_->session; }
+  SessionSlot& slot() const { return *slot_; }
+
+ private:
+  std::shared_ptr<SessionSlot> slot_;
+  std::unique_lock<std::mutex> lock_;
 };
 
 class SessionStore {
  public:
-  SessionStore(int max_sessions, std::chrono::milliseconds idle_timeout);
-  ~SessionStore();  // stops the expiry thread
+  virtual ~SessionStore() = default;
 
-  // RESOURCE_EXHAUSTED when the cap is reached (after expiring idle sessions).
-  absl::StatusOr<std::shared_ptr<Session>> Create(std::string model,
-                                                  std::unique_ptr<agent::Agent> agent);
-  // Create's cap check without creating: lets Reset refuse at once instead of after queueing
-  // behind planning work. Create checks again, as other sessions may be created in between.
-  absl::Status CheckRoom();
-  // NOT_FOUND for an unknown, closed or expired id. Touches the session.
-  absl::StatusOr<std::shared_ptr<Session>> Get(const std::string& id);
-  absl::Status Close(const std::string& id);
+  // Stores a new session under a fresh id (set in `session.id`), returned leased so the caller
+  // can answer from it. RESOURCE_EXHAUSTED at the cap.
+  virtual absl::StatusOr<SessionLease> Create(Session session) = 0;
+  // Create's cap check without creating, so a Reset can be refused before it queues.
+  virtual absl::Status CheckRoom() = 0;
+  // The session for one call. `tenant` must be the session's owner.
+  virtual absl::StatusOr<SessionLease> Acquire(const std::string& id,
+                                               const std::string& tenant) = 0;
+  // Makes the lease's changes durable and visible to every replica.
+  virtual absl::Status Commit(SessionLease& lease) = 0;
+  virtual absl::Status Close(const std::string& id, const std::string& tenant) = 0;
 
-  // Removes sessions idle longer than the timeout; returns how many. Also run every second by a
-  // background thread started with StartExpiry().
-  int ExpireIdle();
-  void StartExpiry();
+  // Live sessions (across the fleet for a shared store).
+  virtual absl::StatusOr<int> Count() = 0;
+  // OK while the store can serve; UNAVAILABLE saying why not.
+  virtual absl::Status Healthy() = 0;
+  // Drops what idled past the timeout (memory: the sessions; Redis: this replica's cache, the
+  // store expires keys itself). Returns the number of sessions expired. Also run every second by
+  // a background thread from StartExpiry().
+  virtual int ExpireIdle() = 0;
+  virtual void StartExpiry() = 0;
 
-  int size() const;
-  int max_sessions() const { return max_sessions_; }
-  // Observers for metrics: on_size_changed and on_expired are called outside the store lock,
-  // on_rejected under it (keep it a counter).
+  virtual int max_sessions() const = 0;
+
+  // Observers for metrics, called outside the store's locks.
   std::function<void(int)> on_size_changed;
   std::function<void(int)> on_expired;
   std::function<void()> on_rejected;
-
- private:
-  std::string NewId();
-  absl::Status CapReached();  // counts the rejection; call with mutex_ held
-
-  const int max_sessions_;
-  const std::chrono::milliseconds idle_timeout_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<Session>> sessions_;
-  uint64_t counter_ = 0;
-  uint64_t salt_;
-  std::thread expiry_;
-  std::condition_variable stop_cv_;
-  bool stopping_ = false;
 };
+
+// The error every store returns for a session the caller cannot see.
+absl::Status SessionNotFound(const std::string& id);
+// 128 bits from the operating system's CSPRNG, as 32 hex digits behind "s-".
+std::string NewSessionId();
 
 }  // namespace vts::server

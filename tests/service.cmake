@@ -84,3 +84,8 @@ add_test(NAME deploy_grafana_dashboard
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/dashboard_test.py
                  --dashboard ${PROJECT_SOURCE_DIR}/deploy/grafana/vts-dashboard.json
                  --metrics_source ${PROJECT_SOURCE_DIR}/server/metrics.cc)
+
+vts_add_test(server/session_snapshot_test LIBS vts_server)
+target_compile_definitions(server_session_snapshot_test PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vts_add_test(server/session_store_test LIBS vts_server)
+vts_add_test(server/replicas_test LIBS vts_server)

@@ -143,9 +143,8 @@ TEST(PlanningServiceTest, ClientDeadlineIsHonoured) {
      // flight would hold it): the server refuses it when it gets the session, nothing changes.
      // (A deadline too short to reach the server cannot show this: the client gives up on its
      // own clock while the server, which sees the deadline rounded up, may still serve the call.)
-    absl::StatusOr<std::shared_ptr<Session>> session = server.service().sessions().Get(id);
-    ASSERT_TRUE(session.ok()) << session.status();
-    std::lock_guard<std::mutex> busy((*session)->mutex);
+    absl::StatusOr<SessionLease> busy = server.service().sessions().Acquire(id, "");
+    ASSERT_TRUE(busy.ok()) << busy.status();
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(50));
     v1::ObserveAndPlanRequest req;
@@ -208,7 +207,7 @@ TEST(PlanningServiceTest, IdleSessionsExpire) {
   const std::string id = Reset(server.stub(), 1);
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   server.service().sessions().ExpireIdle();  // the background sweep may have been first
-  EXPECT_EQ(server.service().sessions().size(), 0);
+  EXPECT_EQ(server.service().sessions().Count().value_or(-1), 0);
   v1::PlanResponse plan;
   ExpectCode(Plan(server.stub(), id, &plan), grpc::StatusCode::NOT_FOUND, "expired");
 }
@@ -217,16 +216,16 @@ TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
   InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
   server.LoadModels(VTS_SOURCE_DIR "/models");
   const auto reset = [&](const std::string& model, const v1::PlannerSettings& settings) {
-    return NewSession(server.stub(), model, settings).settings();
+    return NewSession(server.stub(), model, settings);
   };
-  EXPECT_EQ(reset("floor/oracle", {}).max_backup(), 0.0);     // the spec's mean
-  EXPECT_EQ(reset("floor/oracle", {}).min_proposals(), 0);    // the spec's schedule
-  EXPECT_EQ(reset("lightdark/v3", {}).max_backup(), 0.75);    // tuned (docs/lightdark-learned.md)
-  EXPECT_EQ(reset("lightdark/v3", {}).min_proposals(), 3);
+  EXPECT_EQ(reset("floor/oracle", {}).settings().max_backup(), 0.0);   // the spec's mean
+  EXPECT_EQ(reset("floor/oracle", {}).filter().min_proposals(), 0);   // the spec's schedule
+  EXPECT_EQ(reset("lightdark/v3", {}).settings().max_backup(), 0.75);  // tuned (docs/lightdark-learned.md)
+  EXPECT_EQ(reset("lightdark/v3", {}).filter().min_proposals(), 3);
   v1::PlannerSettings mean;
   mean.set_max_backup(0.0);
-  EXPECT_EQ(reset("lightdark/v3", mean).max_backup(), 0.0);   // a request overrides it
-  EXPECT_EQ(reset("lightdark/v3", mean).queries(), 100);
+  EXPECT_EQ(reset("lightdark/v3", mean).settings().max_backup(), 0.0);  // a request overrides it
+  EXPECT_EQ(reset("lightdark/v3", mean).settings().queries(), 100);
 }
 
 // The image must have the session's model's shape before it is decoded: a few hundred bytes that

@@ -17,8 +17,9 @@ namespace vts::server::testing {
 
 class InProcessServer {
  public:
-  explicit InProcessServer(ServiceOptions options = DefaultOptions(), bool load_models = true) {
-    service_ = std::make_unique<PlanningService>(options);
+  explicit InProcessServer(ServiceOptions options = DefaultOptions(), bool load_models = true,
+                           StoreFactory make_store = nullptr) {
+    service_ = std::make_unique<PlanningService>(options, std::move(make_store));
     auto running = StartGrpcServer({}, service_.get());
     EXPECT_TRUE(running.ok()) << running.status();
     running_ = std::move(*running);

@@ -1,0 +1,24 @@
+// File: channel.h
+// The one way client binaries reach a server. `--server` is a gRPC target: one host:port, a
+// comma-separated list of them (balanced per call with gRPC's round_robin policy, so any replica
+// serves any session), or any gRPC target such as dns:///vts.example:50051 (also round_robin, so a
+// Kubernetes headless service spreads calls over every pod).
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+
+namespace vts::client {
+
+// INVALID_ARGUMENT for an empty address or an empty entry in a list. `channel_id` gives distinct
+// connections to otherwise identical channels.
+absl::StatusOr<std::string> ChannelTarget(const std::string& server);
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(
+    const std::string& server, std::shared_ptr<grpc::ChannelCredentials> credentials = nullptr,
+    int channel_id = 0);
+
+}  // namespace vts::client

@@ -1,0 +1,49 @@
+// File: memory_session_store.h
+// MemorySessionStore: sessions in this process's memory — the embedded default, for one replica.
+// Commit has nothing to write; idle expiry is a sweep every second that never removes a session
+// whose lease is held. Sessions die with the process (use the Redis store for a fleet).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <thread>
+
+#include "server/session_store.h"
+
+namespace vts::server {
+
+class MemorySessionStore final : public SessionStore {
+ public:
+  MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout);
+  ~MemorySessionStore() override;  // stops the expiry thread
+
+  absl::StatusOr<SessionLease> Create(Session session) override;
+  absl::Status CheckRoom() override;
+  absl::StatusOr<SessionLease> Acquire(const std::string& id, const std::string& tenant) override;
+  absl::Status Commit(SessionLease& lease) override;
+  absl::Status Close(const std::string& id, const std::string& tenant) override;
+  absl::StatusOr<int> Count() override;
+  absl::Status Healthy() override { return absl::OkStatus(); }
+  int ExpireIdle() override;
+  void StartExpiry() override;
+  int max_sessions() const override { return max_sessions_; }
+
+ private:
+  struct Entry {
+    std::shared_ptr<SessionSlot> slot;
+    // Steady-clock ticks of the last use; atomic so that expiry reads it without the slot lock.
+    std::shared_ptr<std::atomic<int64_t>> last_use;
+  };
+  absl::Status CapReached();  // counts the rejection
+
+  const int max_sessions_;
+  const std::chrono::milliseconds idle_timeout_;
+  std::mutex mutex_;  // guards sessions_ and stopping_
+  std::map<std::string, Entry> sessions_;
+  std::thread expiry_;
+  std::condition_variable stop_cv_;
+  bool stopping_ = false;
+};
+
+}  // namespace vts::server
