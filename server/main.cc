@@ -192,8 +192,9 @@ absl::Status Run() {
       if (healthy.ok() != serving) {
         serving = healthy.ok();
         if (!stopping.load()) running->SetServing(serving);
-        Log(serving ? "store_ok" : "store_unavailable",
-            serving ? store_flag : std::string(healthy.message()));
+        LogLine(serving ? LogLevel::kInfo : LogLevel::kError,
+                {{"event", serving ? "store_ok" : "store_unavailable"},
+                 {"detail", serving ? store_flag : std::string(healthy.message())}});
       }
       for (int i = 0; i < 10 && !stopping.load(); ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -6,7 +6,9 @@
 
 A Session is one episode's belief on the server; leaving its `with` block closes it. Every call has
 a deadline (`deadline_s`) and is retried on UNAVAILABLE (server starting, draining, or a replica
-going away) with exponential backoff.
+going away) and ABORTED (another call changed the session at the same moment) with exponential
+backoff. Observations carry `expected_step`, so a retry of one the server already applied gets the
+stored answer instead of being applied twice.
 """
 import dataclasses
 import time
@@ -22,9 +24,9 @@ SettingsLike = Union[None, planner_pb2.PlannerSettings, Dict[str, float]]
 
 @dataclasses.dataclass
 class RetryPolicy:
-    """UNAVAILABLE is retried up to `max_attempts` calls in all, waiting initial_backoff_s,
+    """UNAVAILABLE and ABORTED are retried up to `max_attempts` calls in all, waiting initial_backoff_s,
     then multiplier times longer each time, never more than max_backoff_s."""
-    max_attempts: int = 5
+    max_attempts: int = 9
     initial_backoff_s: float = 0.1
     max_backoff_s: float = 2.0
     multiplier: float = 2.0
@@ -72,7 +74,7 @@ class PlannerClient:
             try:
                 return rpc(request, timeout=timeout, metadata=self._metadata)
             except grpc.RpcError as e:
-                if e.code() != grpc.StatusCode.UNAVAILABLE:
+                if e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.ABORTED):
                     raise
                 wait = next(backoffs, None)
                 if wait is None:
@@ -89,10 +91,13 @@ class PlannerClient:
         raise KeyError(f"the server has no model {name[:64]!r}")
 
     def session(self, model: str, *, seed: int = 0, settings: SettingsLike = None,
-                task: Optional[planner_pb2.TaskOverrides] = None) -> "Session":
-        """Starts an episode (Reset) on `model`, e.g. "floor/oracle" or "lightdark/v3"."""
+                task: Optional[planner_pb2.TaskOverrides] = None,
+                filter: Optional[Dict[str, int]] = None) -> "Session":
+        """Starts an episode (Reset) on `model`, e.g. "floor/oracle" or "lightdark/v3".
+        `filter`: the belief's FilterSettings, e.g. {"num_particles": 300}."""
         request = planner_pb2.ResetRequest(model=model, seed=seed, settings=_settings(settings),
-                                           task=task)
+                                           task=task,
+                                           filter=planner_pb2.FilterSettings(**(filter or {})))
         return Session(self, self.call("Reset", request))
 
     def close(self):
@@ -114,16 +119,20 @@ class Session:
         self.info = info
         self.id = info.session_id
         self.last_action: Optional[int] = None  # the action the last plan chose
+        self.step_count = 0  # the session's step as last seen: expected_step of the next call
         self.closed = False
 
     def observe(self, observation: planner_pb2.Observation,
                 executed_action: Optional[int] = None) -> planner_pb2.ObserveResponse:
         """Updates the belief; executed_action is the action taken since the previous observation
         (None for the episode's first)."""
-        request = planner_pb2.ObserveRequest(session_id=self.id, observation=observation)
+        request = planner_pb2.ObserveRequest(session_id=self.id, observation=observation,
+                                             expected_step=self.step_count)
         if executed_action is not None:
             request.executed_action = executed_action
-        return self.client.call("Observe", request)
+        response = self.client.call("Observe", request)
+        self.step_count = response.step
+        return response
 
     def plan(self, settings: SettingsLike = None) -> planner_pb2.PlanResponse:
         response = self.client.call("Plan", planner_pb2.PlanRequest(
@@ -135,10 +144,12 @@ class Session:
                          executed_action: Optional[int] = None,
                          settings: SettingsLike = None) -> planner_pb2.ObserveAndPlanResponse:
         request = planner_pb2.ObserveAndPlanRequest(session_id=self.id, observation=observation,
-                                                    settings=_settings(settings))
+                                                    settings=_settings(settings),
+                                                    expected_step=self.step_count)
         if executed_action is not None:
             request.executed_action = executed_action
         response = self.client.call("ObserveAndPlan", request)
+        self.step_count = response.observe.step
         self.last_action = response.plan.action
         return response
 
@@ -160,6 +171,7 @@ class Session:
         self.info = self.client.call("Reset", planner_pb2.ResetRequest(
             model=self.info.model, seed=seed, session_id=self.id))
         self.last_action = None
+        self.step_count = 0
         return self.info
 
     def close(self):
