@@ -28,6 +28,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/channel.h"
+#include "client/retry.h"
 #include "client/channel_credentials.h"
 #include "client/latency_histogram.h"
 #include "client/latency_stats.h"
@@ -219,10 +220,7 @@ absl::Status Run() {
   for (int i = 0; i < (concurrency + 15) / 16; ++i) {
     // Distinct channel ids → distinct connections.
     auto channel = vts::client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, i);
-    if (!channel.ok()) {
-      std::fprintf(stderr, "vts-loadgen: %s\n", channel.status().ToString().c_str());
-      return 1;
-    }
+    if (!channel.ok()) return channel.status();
     stubs.push_back(vts::v1::PlannerService::NewStub(*channel));
   }
   const std::string model = absl::GetFlag(FLAGS_model);

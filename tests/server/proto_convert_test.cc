@@ -137,10 +137,11 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   v1::PlannerSettings s;
   s.set_queries(250);
   s.set_time_budget_ms(20);
-  s.set_num_particles(300);
   s.set_max_backup(0.5);
-  s.set_min_proposals(7);
-  auto options = ApplySettings(s, {}, /*allow_filter=*/true);
+  v1::FilterSettings f;
+  f.set_num_particles(300);
+  f.set_min_proposals(7);
+  auto options = ApplySettings(s, f, {});
   ASSERT_TRUE(options.ok()) << options.status();
   EXPECT_EQ(options->planner.max_queries, 250);
   EXPECT_EQ(options->planner.time_budget, std::chrono::milliseconds(20));
@@ -148,34 +149,30 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   EXPECT_EQ(options->filter.min_proposals, 7);
   EXPECT_EQ(options->planner.max_backup, 0.5);
   EXPECT_EQ(options->planner.exploration, planner::PlannerOptions().exploration);
-  s.clear_min_proposals();
-  EXPECT_THAT(ApplySettings(s, {}, /*allow_filter=*/false),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.num_particles")));
-  s.clear_num_particles();
-  s.set_min_proposals(7);
-  EXPECT_THAT(ApplySettings(s, {}, /*allow_filter=*/false),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.min_proposals")));
+  f.set_num_particles(20000);
+  EXPECT_THAT(ApplySettings(s, f, {}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("filter.num_particles")));
+  f.Clear();
+  f.set_min_proposals(101);  // more than the 100 default particles
+  EXPECT_THAT(ApplySettings({}, f, {}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("min_proposals")));
   s.Clear();
   s.set_max_backup(1.5);
-  EXPECT_THAT(ApplySettings(s, {}, true),
+  EXPECT_THAT(ApplyPlannerSettings(s, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_backup")));
-  s.Clear();
-  s.set_min_proposals(101);  // more than the 100 default particles
-  EXPECT_THAT(ApplySettings(s, {}, true),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("min_proposals")));
   // Unset fields keep the base, e.g. the domain's tuned backup.
   s.Clear();
   s.set_queries(50);
-  agent::AgentOptions tuned;
-  tuned.planner.max_backup = 0.75;
-  EXPECT_EQ(ApplySettings(s, tuned, false)->planner.max_backup, 0.75);
+  planner::PlannerOptions tuned;
+  tuned.max_backup = 0.75;
+  EXPECT_EQ(ApplyPlannerSettings(s, tuned)->max_backup, 0.75);
   s.Clear();
   s.set_time_budget_ms(61000);
-  EXPECT_THAT(ApplySettings(s, {}, true),
+  EXPECT_THAT(ApplyPlannerSettings(s, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.time_budget_ms")));
   s.Clear();
   s.set_action_widening_alpha(2);
-  EXPECT_THAT(ApplySettings(s, {}, true),
+  EXPECT_THAT(ApplySettings(s, {}, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action_widening_alpha")));
 }
 
@@ -194,9 +191,11 @@ TEST(ProtoConvertTest, SettingsRoundTrip) {
   options.filter.num_particles = 200;
   options.filter.min_proposals = 3;
   v1::PlannerSettings proto;
-  SettingsToProto(options, &proto);
+  v1::FilterSettings filter;
+  SettingsToProto(options.planner, &proto);
+  FilterSettingsToProto(options.filter, &filter);
   EXPECT_EQ(proto.time_budget_ms(), 12.5);
-  auto back = ApplySettings(proto, {}, /*allow_filter=*/true);
+  auto back = ApplySettings(proto, filter, {});
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->planner.max_queries, 321);
   EXPECT_EQ(back->planner.time_budget, std::chrono::microseconds(12500));
