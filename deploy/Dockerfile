@@ -21,7 +21,7 @@ RUN apt-get update \
       build-essential cmake ninja-build pkg-config \
       libabsl-dev libeigen3-dev libopencv-dev nlohmann-json3-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc \
-      prometheus-cpp-dev \
+      prometheus-cpp-dev libhiredis-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -47,7 +47,7 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libabsl20220623 libgrpc++1.51 libgrpc29 libprotobuf32 \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 \
-      libprometheus-cpp-core1.0 libstdc++6 \
+      libprometheus-cpp-core1.0 libhiredis0.14 libstdc++6 \
  && rm -rf /var/lib/apt/lists/*
 # A fixed uid so that a bind-mounted models directory can be made readable to it on the host.
 RUN groupadd --system --gid 10001 vts \

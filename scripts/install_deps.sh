@@ -7,7 +7,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libtorch-dev libopenblas0-pthread libopenblas-dev
-  prometheus-cpp-dev
+  prometheus-cpp-dev libhiredis-dev
+  redis-server haproxy
   python3 python3-grpcio python3-protobuf python3-numpy
   python3-venv python3-pip python3-setuptools python3-wheel openssl
   nodejs
