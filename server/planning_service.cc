@@ -187,6 +187,14 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
     resp->set_domain(spec.name);
     resp->set_num_actions(spec.num_actions);
     resp->set_observation_dim(spec.observation_dim);
+    resp->set_state_dim(spec.state_dim);
+    resp->set_image_height(spec.image_height);
+    resp->set_image_width(spec.image_width);
+    resp->set_image_channels(spec.image_channels);
+    for (int a = 0; a < spec.num_actions; ++a) {
+      const Eigen::VectorXf v = session.agent->domain().ActionVector(a);
+      resp->add_action_vectors()->mutable_values()->Assign(v.data(), v.data() + v.size());
+    }
     SettingsToProto(session.agent->options().planner, resp->mutable_settings());
     FilterSettingsToProto(session.agent->options().filter, resp->mutable_filter());
     return absl::OkStatus();

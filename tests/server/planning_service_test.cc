@@ -99,6 +99,17 @@ TEST(PlanningServiceTest, ResetReportsTheSessionsSettings) {
   EXPECT_EQ(s.max_backup(), 0.0);                    // Floor Positioning's tuned backup: the mean
   EXPECT_EQ(s.particles_per_node(), 100);
   EXPECT_EQ(resp.filter().min_proposals(), 0);
+  // What a client needs to build observations: Floor's state (x, y), no image, the 8 compass
+  // moves of 0.05 per axis numbered counter-clockwise from east (E, NE, N, ...).
+  EXPECT_EQ(resp.state_dim(), 2);
+  EXPECT_EQ(resp.image_height(), 0);
+  ASSERT_EQ(resp.action_vectors_size(), 8);
+  EXPECT_FLOAT_EQ(resp.action_vectors(0).values(0), 0.05f);
+  EXPECT_FLOAT_EQ(resp.action_vectors(0).values(1), 0.0f);
+  EXPECT_FLOAT_EQ(resp.action_vectors(1).values(0), 0.05f);
+  EXPECT_FLOAT_EQ(resp.action_vectors(1).values(1), 0.05f);
+  EXPECT_FLOAT_EQ(resp.action_vectors(2).values(0), 0.0f);
+  EXPECT_FLOAT_EQ(resp.action_vectors(2).values(1), 0.05f);
 }
 
 TEST(PlanningServiceTest, UnknownSessionIsNotFoundForEveryRpc) {
