@@ -23,9 +23,11 @@ struct ScriptedMove {
 class ScriptedDomain final : public domain::Domain {
  public:
   // moves[s] has one entry per action (all states the same count); states are 0..moves.size()-1,
-  // the start state is 0.
-  ScriptedDomain(std::vector<std::vector<ScriptedMove>> moves, std::vector<double> leaf_values)
+  // the start state is 0. `discount` is the domain's γ, which the planner uses (1: none).
+  ScriptedDomain(std::vector<std::vector<ScriptedMove>> moves, std::vector<double> leaf_values,
+                 double discount = 1.0)
       : spec_(LineSpec("scripted")), moves_(std::move(moves)), leaf_values_(std::move(leaf_values)) {
+    spec_.discount = discount;
     spec_.num_actions = static_cast<int>(moves_.front().size());
     spec_.state_lower = Eigen::VectorXf::Constant(1, 0.0f);
     spec_.state_upper = Eigen::VectorXf::Constant(1, static_cast<float>(moves_.size() - 1));

@@ -29,7 +29,6 @@ PlannerOptions ScriptOptions() {
   o.particles_per_node = 1;
   o.observation_widening_k = 0.5;
   o.observation_widening_alpha = 0.0;
-  o.discount = 1.0;
   return o;
 }
 
@@ -161,9 +160,8 @@ TEST(PftDpwRulesTest, RootPlansTheHighestQNotTheMostVisitedAction) {
 //   simulation 3: 1 + ½·(10 + ½·0) = 6 (a terminal belief returns 0, nothing is searched below).
 TEST(PftDpwRulesTest, ReturnsAreDiscountedOncePerStep) {
   const ScriptedDomain chain({{{1, 1.0f, false}}, {{2, 10.0f, true}}, {{2, 1000.0f, true}}},
-                             {0, 4, 100});
+                             {0, 4, 100}, /*discount=*/0.5);
   PlannerOptions options = ScriptOptions();
-  options.discount = 0.5;
   EXPECT_DOUBLE_EQ(Root(PlanFromZero(chain, options, 1), 0).q, 3.0);
   EXPECT_DOUBLE_EQ(Root(PlanFromZero(chain, options, 2), 0).q, (3.0 + 6.0) / 2);
   EXPECT_DOUBLE_EQ(Root(PlanFromZero(chain, options, 3), 0).q, (3.0 + 6.0 + 6.0) / 3);
@@ -173,9 +171,9 @@ TEST(PftDpwRulesTest, ReturnsAreDiscountedOncePerStep) {
 // returns exactly 5: no leaf value for a terminal belief, no search below it. (A terminal node's
 // particles are never written, so every state is given a nonzero leaf value.)
 TEST(PftDpwRulesTest, ATerminalBeliefEndsTheReturn) {
-  const ScriptedDomain goal({{{1, 5.0f, true}}, {{1, 1000.0f, true}}}, {7, 100});
+  const ScriptedDomain goal({{{1, 5.0f, true}}, {{1, 1000.0f, true}}}, {7, 100},
+                            /*discount=*/0.5);
   PlannerOptions options = ScriptOptions();
-  options.discount = 0.5;
   const PlanResult r = PlanFromZero(goal, options, 5);
   EXPECT_DOUBLE_EQ(Root(r, 0).q, 5.0);
   EXPECT_EQ(r.belief_nodes, 2);
@@ -206,11 +204,10 @@ class BlindModel final : public models::ObservationModel {
 // would give 5 + ½·(100 + 2)/2 = 30.5).
 TEST(PftDpwRulesTest, ParticlesThatReachTheGoalLeaveTheBelief) {
   const ScriptedDomain split({{{1, 10.0f, true}}, {{1}}, {{2}}, {{4, 0.0f, false}}, {{4}}},
-                             {0, 100, 0, 0, 2});
+                             {0, 100, 0, 0, 2}, /*discount=*/0.5);
   BlindModel blind;
   PlannerOptions options = ScriptOptions();
   options.particles_per_node = 2;
-  options.discount = 0.5;
   PftDpwPlanner planner(split, blind, options);
   ParticleSet root;
   root.states.resize(2, 1);
