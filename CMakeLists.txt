@@ -48,7 +48,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(tools)
-foreach(dir proto server client)
+foreach(dir proto wire server client)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -12,7 +12,7 @@ target_link_libraries(vts_channel PUBLIC gRPC::grpc++ absl::status absl::statuso
 target_include_directories(vts_channel PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_library(vts_client remote_controller.cc)
-target_link_libraries(vts_client PUBLIC vts_eval vts_service_convert vts_proto gRPC::grpc++
+target_link_libraries(vts_client PUBLIC vts_eval vts_wire vts_proto gRPC::grpc++
   PRIVATE vts_warnings)
 
 add_executable(vts-client vts_client.cc)
@@ -20,8 +20,7 @@ target_link_libraries(vts-client PRIVATE vts_client vts_channel vts_warnings abs
   absl::str_format)
 
 add_executable(vts-loadgen vts_loadgen.cc latency_histogram.cc)
-# server/metrics.cc only for StatusCodeName; linking vts_server keeps one definition of the names.
-target_link_libraries(vts-loadgen PRIVATE vts_client vts_channel vts_server vts_warnings absl::flags
+target_link_libraries(vts-loadgen PRIVATE vts_client vts_channel vts_warnings absl::flags
   absl::flags_parse absl::str_format Threads::Threads)
 
 add_executable(vts-health vts_health.cc)

@@ -5,8 +5,8 @@
 
 #include <grpcpp/grpcpp.h>
 
-#include "server/proto_convert.h"
-#include "server/status_convert.h"
+#include "wire/proto_convert.h"
+#include "wire/status_convert.h"
 
 namespace vts::client {
 
@@ -40,7 +40,7 @@ absl::Status RemoteController::Reset(uint64_t seed) {
         return stub_->Reset(&ctx, req, &resp);
       },
       &retries_);
-  if (!status.ok()) return server::ToAbslStatus(status);
+  if (!status.ok()) return wire::ToAbslStatus(status);
   session_id_ = resp.session_id();
   step_ = 0;
   return absl::OkStatus();
@@ -52,7 +52,7 @@ absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> execu
   req.set_session_id(session_id_);
   if (executed_action.has_value()) req.set_executed_action(*executed_action);
   req.set_expected_step(step_);
-  server::ObservationToProto(observation, req.mutable_observation());
+  wire::ObservationToProto(observation, req.mutable_observation());
   v1::ObserveAndPlanResponse resp;
   const auto start = std::chrono::steady_clock::now();
   const grpc::Status status = WithRetries(
@@ -67,10 +67,10 @@ absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> execu
       &retries_);
   round_trip_ms_.push_back(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  if (!status.ok()) return server::ToAbslStatus(status);
+  if (!status.ok()) return wire::ToAbslStatus(status);
   step_ = resp.observe().step();
   eval::Decision decision;
-  decision.plan = server::PlanFromProto(resp.plan());
+  decision.plan = wire::PlanFromProto(resp.plan());
   decision.action = resp.plan().action();
   decision.plan_ms = resp.observe().update_ms() + resp.plan().diagnostics().elapsed_ms();
   const auto& mean = resp.observe().belief_mean();
@@ -86,8 +86,8 @@ absl::StatusOr<ParticleSet> RemoteController::Belief() {
     grpc::ClientContext ctx;
     return stub_->GetBelief(&ctx, req, &resp);
   });
-  if (!status.ok()) return server::ToAbslStatus(status);
-  return server::BeliefFromProto(resp);
+  if (!status.ok()) return wire::ToAbslStatus(status);
+  return wire::BeliefFromProto(resp);
 }
 
 }  // namespace vts::client

@@ -28,17 +28,17 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/channel.h"
-#include "client/retry.h"
 #include "client/channel_credentials.h"
 #include "client/latency_histogram.h"
 #include "client/latency_stats.h"
 #include "client/load_pacer.h"
+#include "client/retry.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/environment.h"
 #include "core/eval/report.h"
-#include "server/metrics.h"
-#include "server/proto_convert.h"
 #include "vts/v1/planner.grpc.pb.h"
+#include "wire/proto_convert.h"
+#include "wire/status_convert.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051",
           "vts-server address: host:port, a list IP:PORT,IP:PORT (round robin) or a gRPC target");
@@ -167,7 +167,7 @@ void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerSe
       if (executed.has_value()) req.set_executed_action(*executed);
       // A retry after a lost reply is answered from the server's record, never applied twice.
       req.set_expected_step(session_step);
-      server::ObservationToProto(observation, req.mutable_observation());
+      wire::ObservationToProto(observation, req.mutable_observation());
       v1::ObserveAndPlanResponse resp;
       st = timed("ObserveAndPlan", [&] {
         grpc::ClientContext ctx;
@@ -252,7 +252,7 @@ absl::Status Run() {
   int64_t measured = 0, failed = 0;
   for (const Sample& s : recorder.Take()) {
     if (s.end < measure_from || s.end > stop_at) continue;
-    codes[s.rpc][vts::server::StatusCodeName(s.code)]++;
+    codes[s.rpc][vts::wire::StatusCodeName(s.code)]++;
     (s.code == grpc::StatusCode::OK ? ok_ms : error_ms)[s.rpc].push_back(s.ms);
     ++measured;
     failed += s.code != grpc::StatusCode::OK;

@@ -1,15 +1,8 @@
 # vts_server: the planning service (handlers, session store, worker pool, metrics) as a library, so
-# tests run it in-process; vts-server is its main(). vts_service_convert (proto <-> core, status
-# table) is shared with client/.
+# tests run it in-process; vts-server is its main(). Proto <-> core conversion is wire/'s.
 find_package(prometheus-cpp REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED)
-
-add_library(vts_service_convert proto_convert.cc ${PROJECT_SOURCE_DIR}/wire/client_text.cc
-                                ${PROJECT_SOURCE_DIR}/wire/image_header.cc)
-target_link_libraries(vts_service_convert
-  PUBLIC vts_core vts_proto opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE vts_warnings)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
@@ -32,7 +25,7 @@ add_library(vts_server
   worker_pool.cc
 )
 target_link_libraries(vts_server
-  PUBLIC vts_service_convert vts_models vts_proto gRPC::grpc++ gRPC::grpc++_reflection
+  PUBLIC vts_wire vts_models vts_proto gRPC::grpc++ gRPC::grpc++_reflection
          prometheus-cpp::core
          Threads::Threads
   PRIVATE PkgConfig::HIREDIS

@@ -17,8 +17,8 @@
 #include "absl/status/status.h"
 #include "server/log.h"
 #include "server/metrics.h"
-#include "server/status_convert.h"
 #include "wire/limits.h"
+#include "wire/status_convert.h"
 
 namespace vts::server {
 
@@ -47,15 +47,15 @@ class Call final : public grpc::ServerUnaryReactor {
 
   // Finishes the RPC with `status` (mapped through status_convert.h). Call exactly once.
   void Done(const absl::Status& status) {
-    const grpc::Status wire = ToGrpcStatus(status);
+    const grpc::Status sent = wire::ToGrpcStatus(status);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    metrics_.CountRequest(method_, model_, wire.error_code(), seconds);
+    metrics_.CountRequest(method_, model_, sent.error_code(), seconds);
     metrics_.AddInFlight(-1);
     if (log_) {
       const auto micros = static_cast<int64_t>(seconds * 1e6);
-      const char* code = StatusCodeName(wire.error_code());
-      if (wire.ok()) {
+      const std::string code = wire::StatusCodeName(sent.error_code());
+      if (sent.ok()) {
         LogLine(LogLevel::kInfo, {{"rpc", method_},
                                   {"session", session_},
                                   {"tenant", tenant_},
@@ -69,10 +69,10 @@ class Call final : public grpc::ServerUnaryReactor {
                                      {"model", model_},
                                      {"code", code},
                                      {"us", micros},
-                                     {"message", wire.error_message()}});
+                                     {"message", sent.error_message()}});
       }
     }
-    Finish(wire);
+    Finish(sent);
   }
 
  private:

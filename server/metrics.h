@@ -57,7 +57,4 @@ class ServiceMetrics {
 // The build's `git describe` (CMake's VTS_GIT_VERSION), as vts_build_info reports it.
 const char* BuildVersion();
 
-// "OK", "INVALID_ARGUMENT", ...: the canonical names used in metric labels and log lines.
-const char* StatusCodeName(grpc::StatusCode code);
-
 }  // namespace vts::server

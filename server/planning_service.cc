@@ -15,9 +15,9 @@
 #include "server/call.h"
 #include "server/log.h"
 #include "server/memory_session_store.h"
-#include "server/proto_convert.h"
 #include "server/session_ops.h"
 #include "wire/client_text.h"
+#include "wire/proto_convert.h"
 
 namespace vts::server {
 namespace {
@@ -100,7 +100,7 @@ absl::StatusOr<std::unique_ptr<agent::Agent>> PlanningService::MakeAgent(
   }
   VTS_ASSIGN_OR_RETURN(
       agent::AgentOptions options,
-      ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name)));
+      wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name)));
   return MakeSessionAgent(**entry, task, options, seed);
 }
 
@@ -141,11 +141,11 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
   if (st.ok()) call->set_model(req->model());
   if (st.ok()) {
-    st = ApplySettings(req->settings(), req->filter(),
-                       agent::TunedAgentOptions((*entry)->domain_name))
+    st = wire::ApplySettings(req->settings(), req->filter(),
+                             agent::TunedAgentOptions((*entry)->domain_name))
              .status();
   }
-  if (st.ok()) st = (task = TaskFromProto(req->task(), "task")).status();
+  if (st.ok()) st = (task = wire::TaskFromProto(req->task(), "task")).status();
   const bool restart = !req->session_id().empty();
   if (st.ok() && !restart && draining_) {
     st = absl::UnavailableError("the server is draining and accepts no new sessions");
@@ -195,8 +195,8 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
       const Eigen::VectorXf v = session.agent->domain().ActionVector(a);
       resp->add_action_vectors()->mutable_values()->Assign(v.data(), v.data() + v.size());
     }
-    SettingsToProto(session.agent->options().planner, resp->mutable_settings());
-    FilterSettingsToProto(session.agent->options().filter, resp->mutable_filter());
+    wire::SettingsToProto(session.agent->options().planner, resp->mutable_settings());
+    wire::FilterSettingsToProto(session.agent->options().filter, resp->mutable_filter());
     return absl::OkStatus();
   });
   return call;
@@ -221,8 +221,9 @@ absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call
   // Nothing changes before the deadline, the settings and the retry record are checked.
   VTS_RETURN_IF_ERROR(CheckStillWanted(ctx->deadline(), call->cancelled()));
   // Decoded here, on the lease: the image must have the session's model's shape.
-  VTS_ASSIGN_OR_RETURN(const Observation observation,
-                       ObservationFromProto(observation_proto, session.agent->domain().spec()));
+  VTS_ASSIGN_OR_RETURN(
+      const Observation observation,
+      wire::ObservationFromProto(observation_proto, session.agent->domain().spec()));
   const uint64_t fingerprint = expected_step.has_value() ? RequestFingerprint(request) : 0;
   if (expected_step.has_value()) {
     VTS_ASSIGN_OR_RETURN(std::optional<std::string> stored,
@@ -353,7 +354,7 @@ grpc::ServerUnaryReactor* PlanningService::GetBelief(grpc::CallbackServerContext
   Submit(call, [this, call, req, resp](planner::PlannerWorkspace&,
                                       std::chrono::microseconds) -> absl::Status {
     VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(req->session_id(), call->tenant()));
-    BeliefToProto(lease->agent->belief(), resp);
+    wire::BeliefToProto(lease->agent->belief(), resp);
     return absl::OkStatus();
   });
   return call;

@@ -13,7 +13,7 @@
 #include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
 #include "server/digest.h"
-#include "server/proto_convert.h"
+#include "wire/proto_convert.h"
 
 namespace vts::server {
 namespace {
@@ -73,9 +73,9 @@ absl::StatusOr<PlanSetup> PreparePlan(const Session& session, const v1::PlannerS
                                       std::chrono::system_clock::time_point deadline,
                                       const std::atomic<bool>* cancelled) {
   PlanSetup setup;
-  if (HasSettings(settings)) {
+  if (wire::HasSettings(settings)) {
     VTS_ASSIGN_OR_RETURN(setup.override_options,
-                         ApplyPlannerSettings(settings, session.agent->options().planner));
+                         wire::ApplyPlannerSettings(settings, session.agent->options().planner));
   }
   setup.stop.WithCancelFlag(cancelled);
   if (deadline != std::chrono::system_clock::time_point::max()) {
@@ -168,7 +168,7 @@ absl::Status PlanLocked(Session& session, PlanSetup setup, planner::PlannerWorks
   if (!plan.ok()) return plan.status();
   metrics.ObserveTreeSearch(std::chrono::duration<double>(plan->elapsed).count());
   metrics.ObserveNetworkInference(inference);
-  PlanToProto(*plan, agent.domain().ActionVector(plan->action), response);
+  wire::PlanToProto(*plan, agent.domain().ActionVector(plan->action), response);
   response->mutable_diagnostics()->set_inference_ms(inference * 1e3);
   return absl::OkStatus();
 }

@@ -2,10 +2,10 @@
 #include "server/session_snapshot.h"
 
 #include "absl/strings/str_cat.h"
-#include "wire/client_text.h"
 #include "core/util/status_macros.h"
 #include "server/digest.h"
-#include "server/proto_convert.h"
+#include "wire/client_text.h"
+#include "wire/proto_convert.h"
 
 namespace vts::server {
 namespace {
@@ -23,9 +23,9 @@ void SessionToSnapshot(const Session& session, internal::v1::SessionSnapshot* ou
   out->set_format(kSnapshotFormat);
   out->set_model(session.model);
   out->set_tenant(session.tenant);
-  SettingsToProto(agent.options().planner, out->mutable_settings());
-  FilterSettingsToProto(agent.options().filter, out->mutable_filter());
-  TaskToProto(session.task, out->mutable_task());
+  wire::SettingsToProto(agent.options().planner, out->mutable_settings());
+  wire::FilterSettingsToProto(agent.options().filter, out->mutable_filter());
+  wire::TaskToProto(session.task, out->mutable_task());
   out->set_step(state.belief.step);
   const ParticleSet& p = state.belief.particles;
   out->set_num_particles(p.size());
@@ -78,7 +78,7 @@ absl::StatusOr<Session> SessionFromSnapshot(const std::string& id,
   if (s.rng().words_size() != 4) {
     return Corrupt(id, absl::StrCat("random state has ", s.rng().words_size(), " words, not 4"));
   }
-  absl::StatusOr<domain::TaskOverrides> task = TaskFromProto(s.task());
+  absl::StatusOr<domain::TaskOverrides> task = wire::TaskFromProto(s.task());
   if (!task.ok()) return Corrupt(id, task.status().message());
   absl::StatusOr<std::unique_ptr<agent::Agent>> agent =
       make_agent(s.model(), s.settings(), s.filter(), *task);

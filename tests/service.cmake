@@ -11,14 +11,18 @@ vts_add_test(server/planning_service_test LIBS vts_server)
 vts_add_test(server/planning_service_limits_test LIBS vts_server)
 target_compile_definitions(server_planning_service_limits_test
                            PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-vts_add_test(server/proto_convert_test LIBS vts_server)
+vts_add_test(wire/proto_convert_test LIBS vts_wire)
+vts_add_test(wire/status_convert_test LIBS vts_wire)
 vts_add_test(server/session_ops_test LIBS vts_server)
 vts_add_test(server/command_line_test LIBS vts_server)
 vts_add_test(server/log_test LIBS vts_server)
 vts_add_test(server/auth_test LIBS vts_server)
-vts_add_test(wire/image_header_test LIBS vts_server)
-vts_add_test(wire/client_text_test LIBS vts_server)
+vts_add_test(wire/image_header_test LIBS vts_wire)
+vts_add_test(wire/client_text_test LIBS vts_wire)
 vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
+add_test(NAME client_links_no_server_code
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/links_no_server_test.py
+                 $<TARGET_FILE:vts-client> $<TARGET_FILE:vts-loadgen> $<TARGET_FILE:vts-health>)
 
 set(VTS_HARNESS /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/service_harness.py
     --server_bin $<TARGET_FILE:vts-server> --health_bin $<TARGET_FILE:vts-health>

@@ -8,10 +8,10 @@
 
 #include "core/agent/tuned_options.h"
 #include "server/model_registry.h"
-#include "server/proto_convert.h"
 #include "server/session_ops.h"
 #include "server/session_snapshot.h"
 #include "tests/server/rpc_helpers.h"
+#include "wire/proto_convert.h"
 
 namespace vts::server::testing {
 
@@ -37,7 +37,7 @@ inline SessionAgentFactory TestAgentFactory(const std::string& models_dir = "") 
     absl::StatusOr<const ModelEntry*> entry = TestRegistry(models_dir).Find(model);
     if (!entry.ok()) return absl::UnavailableError("no such model in the test registry");
     absl::StatusOr<agent::AgentOptions> options =
-        ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name));
+        wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name));
     if (!options.ok()) return options.status();
     return MakeSessionAgent(**entry, task, *options, 0);
   };

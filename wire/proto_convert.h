@@ -13,7 +13,7 @@
 #include "core/types.h"
 #include "vts/v1/planner.pb.h"
 
-namespace vts::server {
+namespace vts::wire {
 
 // Vector or image (raw RGB8, or PNG/JPEG decoded with OpenCV to RGB8). An image must have
 // `model`'s exact shape (an encoded one's header is checked before decoding); a vector's length is
@@ -53,4 +53,4 @@ planner::PlanResult PlanFromProto(const v1::PlanResponse& proto);
 void BeliefToProto(const belief::ParticleBelief& belief, v1::GetBeliefResponse* proto);
 absl::StatusOr<ParticleSet> BeliefFromProto(const v1::GetBeliefResponse& proto);
 
-}  // namespace vts::server
+}  // namespace vts::wire

@@ -6,7 +6,7 @@
 // and counts come from wire/limits.h. Numbers are range-checked here only where a bad
 // value could not be represented in core types (NaN durations); the rest is
 // PlannerOptions::Validate.
-#include "server/proto_convert.h"
+#include "wire/proto_convert.h"
 
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
@@ -17,7 +17,7 @@
 #include "wire/image_header.h"
 #include "wire/limits.h"
 
-namespace vts::server {
+namespace vts::wire {
 namespace {
 
 absl::Status Invalid(const std::string& field, const std::string& what) {
@@ -228,7 +228,8 @@ absl::StatusOr<agent::AgentOptions> ApplySettings(const v1::PlannerSettings& set
                                                   agent::AgentOptions base) {
   VTS_ASSIGN_OR_RETURN(base.planner, ApplyPlannerSettings(settings, base.planner, "settings"));
   VTS_ASSIGN_OR_RETURN(base.filter, ApplyFilterSettings(filter, base.filter, "filter"));
-  if (absl::Status st = base.Validate(); !st.ok()) return Invalid("settings", std::string(st.message()));
+  if (absl::Status st = base.Validate(); !st.ok())
+    return Invalid("settings", std::string(st.message()));
   return base;
 }
 
@@ -343,4 +344,4 @@ absl::StatusOr<ParticleSet> BeliefFromProto(const v1::GetBeliefResponse& proto) 
   return set;
 }
 
-}  // namespace vts::server
+}  // namespace vts::wire

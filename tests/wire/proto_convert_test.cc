@@ -1,7 +1,7 @@
 // File: proto_convert_test.cc
 // Proto <-> core conversions: PNG/JPEG/raw images decode to the same RGB8 pixels, settings overlay
 // the defaults and are range-checked with field paths, tasks and plans round-trip.
-#include "server/proto_convert.h"
+#include "wire/proto_convert.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "tests/testing/status_matchers.h"
 #include "wire/limits.h"
 
-namespace vts::server {
+namespace vts::wire {
 namespace {
 
 using ::testing::HasSubstr;
@@ -61,7 +61,8 @@ TEST(ProtoConvertTest, PngDecodesToRgb) {
 
   proto.mutable_image()->set_height(5);
   EXPECT_THAT(ObservationFromProto(proto, ImageModel(2, 3)),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("declared shape 5x0; the model takes 2x3")));
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("declared shape 5x0; the model takes 2x3")));
 }
 
 TEST(ProtoConvertTest, EncodedImagesMustDeclareTheModelsShapeBeforeDecoding) {
@@ -247,4 +248,4 @@ TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
 }
 
 }  // namespace
-}  // namespace vts::server
+}  // namespace vts::wire

@@ -11,7 +11,7 @@
 
 #include "absl/status/status.h"
 
-namespace vts::server {
+namespace vts::wire {
 
 inline grpc::StatusCode ToGrpcCode(absl::StatusCode code) {
   switch (code) {
@@ -89,6 +89,12 @@ inline absl::StatusCode ToAbslCode(grpc::StatusCode code) {
   }
 }
 
+// "OK", "INVALID_ARGUMENT", ...: the canonical names used in metric labels, log lines and load
+// reports (grpc::StatusCode has no names of its own; absl's are the same words).
+inline std::string StatusCodeName(grpc::StatusCode code) {
+  return absl::StatusCodeToString(ToAbslCode(code));
+}
+
 inline grpc::Status ToGrpcStatus(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
   return grpc::Status(ToGrpcCode(status.code()), std::string(status.message()));
@@ -99,4 +105,4 @@ inline absl::Status ToAbslStatus(const grpc::Status& status) {
   return absl::Status(ToAbslCode(status.error_code()), status.error_message());
 }
 
-}  // namespace vts::server
+}  // namespace vts::wire
