@@ -13,14 +13,7 @@ int64_t Now() { return std::chrono::steady_clock::now().time_since_epoch().count
 MemorySessionStore::MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout)
     : max_sessions_(max_sessions), idle_timeout_(idle_timeout) {}
 
-MemorySessionStore::~MemorySessionStore() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  stop_cv_.notify_all();
-  if (expiry_.joinable()) expiry_.join();
-}
+MemorySessionStore::~MemorySessionStore() { expiry_.Stop(); }
 
 absl::Status MemorySessionStore::CapReached() {
   if (on_rejected) on_rejected();
@@ -133,16 +126,7 @@ int MemorySessionStore::ExpireIdle() {
 }
 
 void MemorySessionStore::StartExpiry() {
-  expiry_ = std::thread([this] {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!stopping_) {
-      stop_cv_.wait_for(lock, std::chrono::seconds(1));
-      if (stopping_) break;
-      lock.unlock();
-      ExpireIdle();
-      lock.lock();
-    }
-  });
+  expiry_.Start(std::chrono::seconds(1), [this] { ExpireIdle(); });
 }
 
 }  // namespace vts::server

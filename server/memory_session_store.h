@@ -5,10 +5,9 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <map>
-#include <thread>
 
+#include "server/periodic_task.h"
 #include "server/session_store.h"
 
 namespace vts::server {
@@ -39,11 +38,9 @@ class MemorySessionStore final : public SessionStore {
 
   const int max_sessions_;
   const std::chrono::milliseconds idle_timeout_;
-  std::mutex mutex_;  // guards sessions_ and stopping_
+  std::mutex mutex_;  // guards sessions_
   std::map<std::string, Entry> sessions_;
-  std::thread expiry_;
-  std::condition_variable stop_cv_;
-  bool stopping_ = false;
+  PeriodicTask expiry_;  // stopped first, by the destructor
 };
 
 }  // namespace vts::server

@@ -91,14 +91,7 @@ RedisSessionStore::RedisSessionStore(RedisAddress address, std::string key_prefi
       ttl_ms_(std::to_string(std::max<int64_t>(1, idle_timeout.count()))),
       make_agent_(std::move(make_agent)) {}
 
-RedisSessionStore::~RedisSessionStore() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  stop_cv_.notify_all();
-  if (expiry_.joinable()) expiry_.join();
-}
+RedisSessionStore::~RedisSessionStore() { expiry_.Stop(); }
 
 absl::Status RedisSessionStore::CapReached() {
   if (on_rejected) on_rejected();
@@ -256,16 +249,7 @@ int RedisSessionStore::ExpireIdle() {
 }
 
 void RedisSessionStore::StartExpiry() {
-  expiry_ = std::thread([this] {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!stopping_) {
-      stop_cv_.wait_for(lock, std::chrono::seconds(1));
-      if (stopping_) break;
-      lock.unlock();
-      ExpireIdle();
-      lock.lock();
-    }
-  });
+  expiry_.Start(std::chrono::seconds(1), [this] { ExpireIdle(); });
 }
 
 }  // namespace vts::server

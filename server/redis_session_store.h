@@ -12,12 +12,11 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <map>
-#include <thread>
 
 #include "server/redis_client.h"
 #include "server/session_snapshot.h"
+#include "server/periodic_task.h"
 #include "server/session_store.h"
 
 namespace vts::server {
@@ -57,11 +56,9 @@ class RedisSessionStore final : public SessionStore {
   const std::string ttl_ms_;
   const SessionAgentFactory make_agent_;
 
-  std::mutex mutex_;  // guards cache_ and stopping_
+  std::mutex mutex_;  // guards cache_
   std::map<std::string, Cached> cache_;
-  std::thread expiry_;
-  std::condition_variable stop_cv_;
-  bool stopping_ = false;
+  PeriodicTask expiry_;  // stopped first, by the destructor
 };
 
 }  // namespace vts::server
