@@ -1,11 +1,10 @@
 // File: channel_credentials.cc
 #include "client/channel_credentials.h"
 
-#include <fstream>
-#include <sstream>
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/read_file.h"
 
 ABSL_FLAG(std::string, tls_ca_file, "",
           "PEM CA certificate(s) the server's certificate must chain to; set: TLS (default: "
@@ -14,20 +13,6 @@ ABSL_FLAG(std::string, tls_cert_file, "", "PEM client certificate for mTLS (with
 ABSL_FLAG(std::string, tls_key_file, "", "PEM private key of --tls_cert_file");
 
 namespace vts::client {
-namespace {
-
-absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in || text.str().empty()) {
-    return absl::NotFoundError(absl::StrCat("--", flag, ": cannot read '", path, "'"));
-  }
-  return text.str();
-}
-
-}  // namespace
-
 absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFromFlags() {
   const std::string ca = absl::GetFlag(FLAGS_tls_ca_file);
   const std::string cert = absl::GetFlag(FLAGS_tls_cert_file);
@@ -42,13 +27,13 @@ absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFrom
     return grpc::InsecureChannelCredentials();
   }
   grpc::SslCredentialsOptions options;
-  absl::StatusOr<std::string> roots = ReadPem("tls_ca_file", ca);
+  absl::StatusOr<std::string> roots = ReadFileNamedByFlag("tls_ca_file", ca);
   if (!roots.ok()) return roots.status();
   options.pem_root_certs = *roots;
   if (!cert.empty()) {
-    absl::StatusOr<std::string> chain = ReadPem("tls_cert_file", cert);
+    absl::StatusOr<std::string> chain = ReadFileNamedByFlag("tls_cert_file", cert);
     if (!chain.ok()) return chain.status();
-    absl::StatusOr<std::string> private_key = ReadPem("tls_key_file", key);
+    absl::StatusOr<std::string> private_key = ReadFileNamedByFlag("tls_key_file", key);
     if (!private_key.ok()) return private_key.status();
     options.pem_cert_chain = *chain;
     options.pem_private_key = *private_key;

@@ -8,27 +8,12 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
 
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "core/util/read_file.h"
 #include "vts/v1/planner.grpc.pb.h"
 
 namespace vts::server {
-namespace {
-
-absl::StatusOr<std::string> ReadPem(const char* flag, const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in || text.str().empty()) {
-    return absl::NotFoundError(absl::StrCat("--", flag, ": cannot read '", path, "'"));
-  }
-  return text.str();
-}
-
-}  // namespace
-
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentials(
     const ServerTlsFiles& tls) {
   if (tls.cert.empty() && tls.key.empty() && tls.client_ca.empty()) {
@@ -39,13 +24,13 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentials(
         "--tls_cert_file and --tls_key_file go together (and --tls_client_ca_file needs both)");
   }
   grpc::SslServerCredentialsOptions options;
-  absl::StatusOr<std::string> cert = ReadPem("tls_cert_file", tls.cert);
+  absl::StatusOr<std::string> cert = ReadFileNamedByFlag("tls_cert_file", tls.cert);
   if (!cert.ok()) return cert.status();
-  absl::StatusOr<std::string> key = ReadPem("tls_key_file", tls.key);
+  absl::StatusOr<std::string> key = ReadFileNamedByFlag("tls_key_file", tls.key);
   if (!key.ok()) return key.status();
   options.pem_key_cert_pairs.push_back({*key, *cert});
   if (!tls.client_ca.empty()) {
-    absl::StatusOr<std::string> ca = ReadPem("tls_client_ca_file", tls.client_ca);
+    absl::StatusOr<std::string> ca = ReadFileNamedByFlag("tls_client_ca_file", tls.client_ca);
     if (!ca.ok()) return ca.status();
     options.pem_root_certs = *ca;
     options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
