@@ -10,6 +10,18 @@
 #include "absl/strings/strip.h"
 
 namespace vts::client {
+namespace {
+
+constexpr char kBalancedServiceConfig[] =
+    R"({"loadBalancingConfig": [{"round_robin": {}}], "healthCheckConfig": {"serviceName": ""}})";
+
+bool IsBalanced(const std::string& server) {
+  return absl::StrContains(server, ',') || absl::StrContains(server, ":///") ||
+         absl::StartsWith(server, "dns:") || absl::StartsWith(server, "ipv4:") ||
+         absl::StartsWith(server, "ipv6:");
+}
+
+}  // namespace
 
 absl::StatusOr<std::string> ChannelTarget(const std::string& server) {
   if (server.empty()) return absl::InvalidArgumentError("--server is empty");
@@ -42,7 +54,14 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(
   absl::StatusOr<std::string> target = ChannelTarget(server);
   if (!target.ok()) return target.status();
   grpc::ChannelArguments args;
-  args.SetLoadBalancingPolicyName("round_robin");
+  if (!IsBalanced(server)) {
+    args.SetLoadBalancingPolicyName("round_robin");
+  } else {
+    // Balanced over several replicas: each connection also watches the replica's health
+    // (grpc.health.v1 Watch on the whole server), so a replica that turns NOT_SERVING (draining,
+    // its session store away) leaves the rotation at once instead of when its listener closes.
+    args.SetServiceConfigJSON(kBalancedServiceConfig);
+  }
   args.SetInt("grpc.channel_id", channel_id);
   if (credentials == nullptr) credentials = grpc::InsecureChannelCredentials();
   return grpc::CreateCustomChannel(*target, credentials, args);

@@ -2,7 +2,8 @@
 // The one way client binaries reach a server. `--server` is a gRPC target: one host:port, a
 // comma-separated list of them (balanced per call with gRPC's round_robin policy, so any replica
 // serves any session), or any gRPC target such as dns:///vts.example:50051 (also round_robin, so a
-// Kubernetes headless service spreads calls over every pod).
+// Kubernetes headless service spreads calls over every pod). Balanced channels also follow each
+// replica's gRPC health: a replica reporting NOT_SERVING gets no calls until it serves again.
 #pragma once
 
 #include <grpcpp/grpcpp.h>

@@ -1,7 +1,9 @@
 // File: retry.h
 // Retries of calls that failed for reasons a second attempt can fix: UNAVAILABLE (a replica died
-// or restarts, Redis is briefly away) and ABORTED (another call changed the session at the same
-// moment). Backoff doubles from `initial` up to `max`, with full jitter so that many clients that
+// or restarts, Redis is briefly away), ABORTED (another call changed the session at the same
+// moment) and CANCELLED. Our clients never cancel their own calls, so a CANCELLED comes from a
+// server that stopped while the call was in its queue: gRPC cancels calls it received but had not
+// yet handed to a handler when Shutdown runs, and they never ran. Backoff doubles from `initial` up to `max`, with full jitter so that many clients that
 // failed together do not come back together. Only calls that are safe to repeat go through here:
 // Observe/ObserveAndPlan carry expected_step, so a retry of an applied call is answered from the
 // server's record instead of being applied twice.
@@ -24,7 +26,8 @@ struct RetryPolicy {
 };
 
 inline bool IsRetryable(grpc::StatusCode code) {
-  return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::ABORTED;
+  return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::ABORTED ||
+         code == grpc::StatusCode::CANCELLED;
 }
 
 // Runs `attempt` (which must make a fresh ClientContext each time) until it succeeds, fails for

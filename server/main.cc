@@ -1,9 +1,11 @@
 // File: main.cc
 // vts-server: hosts planning sessions over gRPC. Flags → ServiceOptions; starts the server with
 // health (NOT_SERVING) and optional reflection, loads and warms every model, turns SERVING, and on
-// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions; live sessions keep being served for up to
-// --drain_sessions_s (until the last one closes or expires, or a second signal), then in-flight
-// calls finish within --drain_timeout_s; exit 0.
+// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions, but every other call is still served for
+// --lame_duck_s (so that proxies' health checks and balancing clients' health watches move traffic
+// away before the listener closes); with the in-memory store, live sessions keep being served for
+// up to --drain_sessions_s more (until the last one closes or expires, or a second signal); then
+// in-flight calls finish within --drain_timeout_s; exit 0.
 //
 //   vts-server --listen 127.0.0.1:50051 --models models --metrics_address 127.0.0.1:9464
 #include <signal.h>
@@ -40,6 +42,10 @@ ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
 ABSL_FLAG(int, queue_capacity, 64, "queued requests beyond which calls get RESOURCE_EXHAUSTED");
+ABSL_FLAG(double, lame_duck_s, 0,
+          "on SIGTERM, time the server keeps serving after health turns NOT_SERVING and before it "
+          "stops taking calls; set it longer than a proxy's health checks take to notice (HAProxy: "
+          "inter + (fall - 1) x fastinter) in a fleet; a second signal ends it early");
 ABSL_FLAG(double, drain_timeout_s, 10, "on SIGTERM, time in-flight calls get to finish");
 ABSL_FLAG(double, drain_sessions_s, 0,
           "on SIGTERM, time live sessions keep being served before the server stops (new sessions "
@@ -83,6 +89,22 @@ sigset_t StopSignals() {
 
 std::chrono::milliseconds FlagMs(double seconds) {
   return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000));
+}
+
+// Health says NOT_SERVING but every call is still served: whoever routes by health moves away
+// before the listener closes, so no call arrives at a server that would cancel it undispatched.
+void LameDuck(const sigset_t& stop_signals) {
+  const double seconds = absl::GetFlag(FLAGS_lame_duck_s);
+  if (seconds <= 0) return;
+  Log("draining", absl::StrCat("lame duck for ", seconds, " s"));
+  const auto until = std::chrono::steady_clock::now() + FlagMs(seconds);
+  const timespec poll{0, 50'000'000};
+  while (std::chrono::steady_clock::now() < until) {
+    if (sigtimedwait(&stop_signals, nullptr, &poll) > 0) {
+      Log("draining", "second signal; lame duck ends now");
+      return;
+    }
+  }
 }
 
 // The session grace of a drain: live sessions may finish their episodes while new ones are refused.
@@ -225,6 +247,7 @@ absl::Status Run() {
   store_watch.join();
   running->SetServing(false);
   service->StartDraining();
+  LameDuck(stop_signals);
   // Sessions in a shared store outlive this replica: the others go on serving them.
   if (!shared_store) WaitForSessionsToEnd(*service, stop_signals);
   // Further stop signals must not end the process half-way through its drain (a thread that

@@ -27,14 +27,13 @@ add_test(NAME fleet_failover_learned COMMAND ${VTS_FLEET_HARNESS} failover --mod
          --queries 30)
 add_test(NAME fleet_redis_restart COMMAND ${VTS_FLEET_HARNESS} redis_restart
          --model floor/oracle --queries 400 --max_retries 40)
+# Two rounds: six SIGTERMs per run. Each replica has a 2 s lame duck (NOT_SERVING but serving) so
+# HAProxy and the balancing clients' health watches move away before its listener closes; without
+# it, gRPC's Shutdown cancels calls received but not yet dispatched (UNKNOWN "Stream removed"
+# through the proxy, CANCELLED direct).
 add_test(NAME fleet_rolling_restart COMMAND ${VTS_FLEET_HARNESS} rolling --model floor/oracle
-         --queries 400)
-# Disabled until the drain stops losing calls: on SIGTERM the replica shuts its gRPC server down at
-# once, and gRPC cancels calls it had received but not yet handed to a handler (the client sees
-# CANCELLED, or UNKNOWN "Stream removed" through the proxy): 4 runs of 4 failed. A lame-duck pause
-# (NOT_SERVING, still serving, for longer than the proxy's health checks take to notice) before
-# Shutdown made 6 of 8 pass; docs/scaling.md says what would close it.
-set_tests_properties(fleet_rolling_restart PROPERTIES DISABLED TRUE)
+         --queries 400 --rounds 2)
+
 set(vts_fleet_tests fleet_failover_oracle fleet_failover_learned fleet_redis_restart
     fleet_rolling_restart)
 math(EXPR vts_fleet_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")

@@ -20,6 +20,7 @@ vts_add_test(server/auth_test LIBS vts_server)
 vts_add_test(wire/image_header_test LIBS vts_wire)
 vts_add_test(wire/client_text_test LIBS vts_wire)
 vts_add_test(client/remote_controller_test LIBS vts_client vts_server)
+vts_add_test(client/channel_test LIBS vts_client vts_channel vts_server)
 add_test(NAME client_links_no_server_code
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/links_no_server_test.py
                  $<TARGET_FILE:vts-client> $<TARGET_FILE:vts-loadgen> $<TARGET_FILE:vts-health>)

@@ -6,7 +6,7 @@ in it, and HAProxy in front (deploy/haproxy.cfg), all on free loopback ports. Tw
 exactly as one in-process vts-eval run with the same seed.
 
   failover       kill -9 one replica once it has served some of the run's decisions
-  rolling        SIGTERM each replica in turn, start it again, then the next
+  rolling        SIGTERM each replica in turn, start it again, then the next (--rounds times)
   redis_restart  kill -9 redis-server (append-only file, fsync always), replicas go NOT_SERVING,
                  start it again on the same files: they serve again and no session is lost
 
@@ -145,12 +145,15 @@ class Replica(Process):
         if os.path.exists(self.port_file):
             os.remove(self.port_file)
         # A replica keeps no session of its own, so a drain need not wait for sessions: the
-        # others serve them.
+        # others serve them. The lame duck outlasts HAProxy's checks taking it out (inter 500 ms
+        # + fastinter 200 ms) several times over; balancing clients leave it at once (health
+        # watch).
+        lame_duck = ["--lame_duck_s", str(self.args.lame_duck_s)] if self.args.lame_duck_s else []
         self.spawn([self.args.server_bin, "--listen", self.address, "--port_file", self.port_file,
                     "--models", self.args.models,
                     "--metrics_address", f"127.0.0.1:{self.metrics_port}",
                     "--session_store", self.redis.url(), "--drain_sessions_s", "0",
-                    "--drain_timeout_s", "10"])
+                    *lame_duck, "--drain_timeout_s", "10"])
         bounded_wait(lambda: os.path.exists(self.port_file) or not self.running(),
                      f"{self.name} to listen", 30)
         if not self.running():
@@ -351,7 +354,7 @@ def wait_for_decisions_of(replicas, runs, count, what):
 def scenario_rolling(args, workdir):
     fleet = Fleet(args, workdir)
     runs = Runs(args, workdir, fleet, continuous=True)
-    for replica in fleet.replicas:
+    for replica in fleet.replicas * args.rounds:
         # Counted on the others: a restarted replica's counter starts again at 0.
         others = [r for r in fleet.replicas if r is not replica]
         base = sum(r.decisions() for r in others)
@@ -410,6 +413,10 @@ def main():
     parser.add_argument("--max_retries", type=int, default=12)
     parser.add_argument("--paths", default="proxy,balanced",
                         help="the runs: through the proxy, balancing over the replicas, or both")
+    parser.add_argument("--lame_duck_s", type=float, default=2,
+                        help="the replicas' --lame_duck_s (0 shows what the lame duck prevents)")
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="rolling: restarts of every replica, one after the other")
     parser.add_argument("--disturb_after", type=int, default=40,
                         help="decisions served before (and after) each disturbance")
     args = parser.parse_args()

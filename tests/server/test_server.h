@@ -60,6 +60,10 @@ class InProcessServer {
     return resp.status();
   }
 
+  // Health only: the server keeps answering every call, as in a lame duck.
+  void SetServing(bool serving) { running_.SetServing(serving); }
+  std::string address() const { return "127.0.0.1:" + std::to_string(running_.port); }
+
   PlanningService& service() { return *service_; }
   v1::PlannerService::Stub& stub() { return *stub_; }
   std::shared_ptr<v1::PlannerService::Stub> shared_stub() {

@@ -1,10 +1,14 @@
 """PlannerClient and Session against real vts-server processes."""
+import json
+import signal
 import socket
+import time
 import unittest
 
 import grpc
 from vts.v1 import planner_pb2
 
+from vts_client.channel import BALANCED_SERVICE_CONFIG
 from vts_client import (FloorWorld, PlannerClient, RetryPolicy, WorldProcess, floor_observation,
                         grpc_target, image_observation)
 
@@ -120,7 +124,11 @@ class Addresses(unittest.TestCase):
 
     def test_an_address_list_is_round_robin_over_ipv4(self):
         self.assertEqual(grpc_target("127.0.0.1:5, localhost:6"),
-                         ("ipv4:127.0.0.1:5,127.0.0.1:6", [("grpc.lb_policy_name", "round_robin")]))
+                         ("ipv4:127.0.0.1:5,127.0.0.1:6",
+                          [("grpc.service_config", BALANCED_SERVICE_CONFIG)]))
+        config = json.loads(BALANCED_SERVICE_CONFIG)
+        self.assertEqual(config["loadBalancingConfig"], [{"round_robin": {}}])
+        self.assertEqual(config["healthCheckConfig"], {"serviceName": ""})
 
     def test_bad_addresses_say_which(self):
         for bad in ["", "nohost", "h:0", "h:99999", "h:x"]:
@@ -139,6 +147,39 @@ class Addresses(unittest.TestCase):
             logs = [s.stop() for s in pair]
         for address, log in zip([s.address for s in pair], logs):
             self.assertIn('"rpc":"ListModels"', log, f"{address} got no ListModels call")
+
+    def test_round_robin_skips_a_replica_that_is_not_serving(self):
+        # A SIGTERM'd server with a lame duck reports NOT_SERVING but still answers calls: only the
+        # balancer's health watch keeps calls away from it.
+        servers.require_binaries(self)
+        pair = [servers.Server(), servers.Server("127.0.0.1:0", "--lame_duck_s", "120")]
+        draining = pair[1]
+        try:
+            client = PlannerClient(",".join(s.address for s in pair))
+            for _ in range(40):
+                client.list_models()
+            self.assertIn('"rpc":"ListModels"', draining.log(), "the pair was not balanced")
+            draining.proc.send_signal(signal.SIGTERM)
+            give_up = time.monotonic() + 30 * servers.TIMEOUT_SCALE
+            while "lame duck for" not in draining.log():
+                self.assertLess(time.monotonic(), give_up, "no lame duck:\n" + draining.log())
+                time.sleep(0.05)
+            with PlannerClient(draining.address, retry=RetryPolicy(max_attempts=1)) as direct:
+                self.assertTrue(direct.list_models(), "a lame duck still serves calls")
+            # The watch's NOT_SERVING reaches the client soon after; from then on, batches of calls
+            # must all land on the serving one.
+            while True:
+                before = draining.log().count('"rpc":"ListModels"')
+                for _ in range(10):
+                    client.list_models()
+                if draining.log().count('"rpc":"ListModels"') == before:
+                    break
+                self.assertLess(time.monotonic(), give_up,
+                                "calls kept reaching the NOT_SERVING server")
+            client.close()
+        finally:
+            for s in pair:
+                s.stop()  # for the lame duck one, a second SIGTERM ends the lame duck
 
 
 if __name__ == "__main__":

@@ -1,9 +1,12 @@
 """Turns a server address list and security options into a gRPC channel.
 
 `host:port` connects to one server; `host:port,host:port,...` spreads calls over all of them with
-client-side round_robin (gRPC's `ipv4:` target, so names are resolved to IPv4 addresses here).
+client-side round_robin (gRPC's `ipv4:` target, so names are resolved to IPv4 addresses here),
+and each connection watches its replica's gRPC health, so a replica that reports NOT_SERVING
+(draining, or its session store away) gets no calls until it serves again.
 """
 import dataclasses
+import json
 import socket
 from typing import List, Optional, Tuple
 
@@ -18,6 +21,10 @@ class TlsOptions:
     cert_file: Optional[str] = None
     key_file: Optional[str] = None
     server_name: Optional[str] = None
+
+
+BALANCED_SERVICE_CONFIG = json.dumps({"loadBalancingConfig": [{"round_robin": {}}],
+                                      "healthCheckConfig": {"serviceName": ""}})
 
 
 def _split(address: str) -> Tuple[str, int]:
@@ -43,7 +50,7 @@ def grpc_target(servers: str) -> Tuple[str, List[Tuple[str, str]]]:
         except socket.gaierror as e:
             raise ValueError(f"cannot resolve server {host[:64]!r} to IPv4: {e}") from None
         resolved.append(f"{ip}:{port}")
-    return "ipv4:" + ",".join(resolved), [("grpc.lb_policy_name", "round_robin")]
+    return "ipv4:" + ",".join(resolved), [("grpc.service_config", BALANCED_SERVICE_CONFIG)]
 
 
 def _read(path: Optional[str]) -> Optional[bytes]:

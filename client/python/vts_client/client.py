@@ -6,8 +6,9 @@
 
 A Session is one episode's belief on the server; leaving its `with` block closes it. Every call has
 a deadline (`deadline_s`) and is retried on UNAVAILABLE (server starting, draining, or a replica
-going away) and ABORTED (another call changed the session at the same moment) with exponential
-backoff. Observations carry `expected_step`, so a retry of one the server already applied gets the
+going away), ABORTED (another call changed the session at the same moment) and CANCELLED (this
+client never cancels its calls, so that is a server that stopped before running the call) with
+exponential backoff. Observations carry `expected_step`, so a retry of one the server already applied gets the
 stored answer instead of being applied twice.
 """
 import dataclasses
@@ -22,9 +23,12 @@ from vts_client.channel import TlsOptions, make_channel
 SettingsLike = Union[None, planner_pb2.PlannerSettings, Dict[str, float]]
 
 
+RETRYABLE = (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.ABORTED, grpc.StatusCode.CANCELLED)
+
+
 @dataclasses.dataclass
 class RetryPolicy:
-    """UNAVAILABLE and ABORTED are retried up to `max_attempts` calls in all, waiting initial_backoff_s,
+    """UNAVAILABLE, ABORTED and CANCELLED are retried up to `max_attempts` calls in all, waiting initial_backoff_s,
     then multiplier times longer each time, never more than max_backoff_s."""
     max_attempts: int = 9
     initial_backoff_s: float = 0.1
@@ -74,7 +78,7 @@ class PlannerClient:
             try:
                 return rpc(request, timeout=timeout, metadata=self._metadata)
             except grpc.RpcError as e:
-                if e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.ABORTED):
+                if e.code() not in RETRYABLE:
                     raise
                 wait = next(backoffs, None)
                 if wait is None:
