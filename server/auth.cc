@@ -2,8 +2,10 @@
 #include "server/auth.h"
 
 #include <fstream>
+#include <map>
 
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
@@ -24,26 +26,48 @@ absl::StatusOr<TokenTable::Entries> TokenTable::Parse(const std::string& path) {
   std::ifstream in(path);
   if (!in) return absl::NotFoundError(absl::StrCat("--auth_tokens_file: cannot read '", path, "'"));
   Entries entries;
+  std::map<std::string, std::pair<int, int>> caps;  // tenant -> cap, the line that gave it
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     const absl::string_view text = absl::StripAsciiWhitespace(line);
     if (text.empty() || absl::StartsWith(text, "#")) continue;
     const std::vector<absl::string_view> fields =
         absl::StrSplit(text, absl::ByAnyChar(" \t"), absl::SkipEmpty());
-    if (fields.size() != 2) {
+    if (fields.size() != 2 && fields.size() != 3) {
       return absl::InvalidArgumentError(absl::StrCat("--auth_tokens_file: line ", number,
-                                                     " must be `token tenant`, got ", fields.size(),
-                                                     " fields"));
+                                                     " must be `token tenant [max_sessions]`, got ",
+                                                     fields.size(), " fields"));
     }
     if (fields[0].size() < 16) {
       return absl::InvalidArgumentError(absl::StrCat("--auth_tokens_file: line ", number,
                                                      ": tokens must have at least 16 characters"));
     }
-    entries.emplace_back(std::string(fields[0]), std::string(fields[1]));
+    Tenant tenant{std::string(fields[1]), 0};
+    if (fields.size() == 3) {
+      if (!absl::SimpleAtoi(fields[2], &tenant.max_sessions) || tenant.max_sessions < 1) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--auth_tokens_file: line ", number,
+                         ": max_sessions must be an integer >= 1, got '",
+                         fields[2].substr(0, 16), "'"));
+      }
+      const auto [given, fresh] = caps.try_emplace(tenant.name, tenant.max_sessions, number);
+      if (!fresh && given->second.first != tenant.max_sessions) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--auth_tokens_file: line ", number, ": tenant '", tenant.name, "' has max_sessions ",
+            given->second.first, " on line ", given->second.second));
+      }
+    }
+    entries.emplace_back(std::string(fields[0]), std::move(tenant));
   }
   if (entries.empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("--auth_tokens_file: '", path, "' has no token"));
+  }
+  // A cap given on one of a tenant's lines holds for every token of that tenant.
+  for (auto& [token, tenant] : entries) {
+    if (const auto it = caps.find(tenant.name); it != caps.end()) {
+      tenant.max_sessions = it->second.first;
+    }
   }
   return entries;
 }
@@ -68,7 +92,7 @@ int TokenTable::size() const {
   return static_cast<int>(entries_->size());
 }
 
-absl::StatusOr<std::string> TokenTable::Authenticate(absl::string_view authorization) const {
+absl::StatusOr<Tenant> TokenTable::Authenticate(absl::string_view authorization) const {
   absl::string_view token = authorization;
   if (!absl::ConsumePrefix(&token, "Bearer ")) {
     return absl::UnauthenticatedError(
@@ -79,15 +103,15 @@ absl::StatusOr<std::string> TokenTable::Authenticate(absl::string_view authoriza
     std::lock_guard<std::mutex> lock(mutex_);
     entries = entries_;
   }
-  const std::string* tenant = nullptr;
-  for (const auto& [known, name] : *entries) {  // every entry, whether or not one matched
-    if (ConstantTimeEquals(token, known)) tenant = &name;
+  const Tenant* tenant = nullptr;
+  for (const auto& [known, owner] : *entries) {  // every entry, whether or not one matched
+    if (ConstantTimeEquals(token, known)) tenant = &owner;
   }
   if (tenant == nullptr) return absl::UnauthenticatedError("the bearer token is not valid");
   return *tenant;
 }
 
-absl::StatusOr<std::string> TokenTable::Authenticate(
+absl::StatusOr<Tenant> TokenTable::Authenticate(
     const grpc::CallbackServerContext& context) const {
   const auto& metadata = context.client_metadata();
   const auto found = metadata.find("authorization");

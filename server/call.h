@@ -43,14 +43,19 @@ class Call final : public grpc::ServerUnaryReactor {
   void set_model(std::string model) { model_ = std::move(model); }
   // The authenticated tenant (server/auth.h); empty when the server takes no tokens.
   const std::string& tenant() const { return tenant_; }
-  void set_tenant(std::string tenant) { tenant_ = std::move(tenant); }
+  // The tenant's cap on its live sessions (0: none of its own), for a Reset that creates one.
+  int tenant_cap() const { return tenant_cap_; }
+  void set_tenant(std::string tenant, int cap) {
+    tenant_ = std::move(tenant);
+    tenant_cap_ = cap;
+  }
 
   // Finishes the RPC with `status` (mapped through status_convert.h). Call exactly once.
   void Done(const absl::Status& status) {
     const grpc::Status sent = wire::ToGrpcStatus(status);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    metrics_.CountRequest(method_, model_, sent.error_code(), seconds);
+    metrics_.CountRequest(method_, model_, tenant_, sent.error_code(), seconds);
     metrics_.AddInFlight(-1);
     if (log_) {
       const auto micros = static_cast<int64_t>(seconds * 1e6);
@@ -79,6 +84,7 @@ class Call final : public grpc::ServerUnaryReactor {
   const char* method_;
   std::string session_;
   std::string tenant_;
+  int tenant_cap_ = 0;
   std::string model_;
   ServiceMetrics& metrics_;
   const bool log_;

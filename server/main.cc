@@ -39,6 +39,9 @@ ABSL_FLAG(std::string, metrics_address, "",
           "host:port of the Prometheus /metrics endpoint, independent of --listen (port 0: any free "
           "one; empty: off)");
 ABSL_FLAG(int, max_sessions, 1000, "cap on live sessions");
+ABSL_FLAG(int, max_sessions_per_tenant, 0,
+          "each tenant's cap on its live sessions unless its --auth_tokens_file line gives one "
+          "(0: none; needs --auth_tokens_file)");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
 ABSL_FLAG(int, queue_capacity, 64, "queued requests beyond which calls get RESOURCE_EXHAUSTED");
@@ -130,6 +133,7 @@ absl::Status Run() {
 
   ServiceOptions options;
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  options.max_sessions_per_tenant = absl::GetFlag(FLAGS_max_sessions_per_tenant);
   options.idle_timeout = FlagMs(absl::GetFlag(FLAGS_idle_timeout_s));
   options.workers = absl::GetFlag(FLAGS_workers);
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
@@ -143,6 +147,12 @@ absl::Status Run() {
     Log("auth", absl::StrCat(tokens->size(), " tokens; every RPC but health needs one"));
   }
   options.require_models = absl::GetFlag(FLAGS_require_models);
+  if (options.max_sessions_per_tenant < 0 ||
+      (options.max_sessions_per_tenant > 0 && options.tokens == nullptr)) {
+    return absl::InvalidArgumentError(
+        "--max_sessions_per_tenant must be >= 0 and needs --auth_tokens_file (tenants come from "
+        "its tokens)");
+  }
   if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");

@@ -17,12 +17,13 @@ class MemorySessionStore final : public SessionStore {
   MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout);
   ~MemorySessionStore() override;  // stops the expiry thread
 
-  absl::StatusOr<SessionLease> Create(Session session) override;
-  absl::Status CheckRoom() override;
+  absl::StatusOr<SessionLease> Create(Session session, int tenant_cap) override;
+  absl::Status CheckRoom(const std::string& tenant, int tenant_cap) override;
   absl::StatusOr<SessionLease> Acquire(const std::string& id, const std::string& tenant) override;
   absl::Status Commit(SessionLease& lease) override;
   absl::Status Close(const std::string& id, const std::string& tenant) override;
   absl::StatusOr<int> Count() override;
+  absl::StatusOr<std::map<std::string, int>> CountByModel() override;
   absl::Status Healthy() override { return absl::OkStatus(); }
   int ExpireIdle() override;
   void StartExpiry() override;
@@ -33,13 +34,22 @@ class MemorySessionStore final : public SessionStore {
     std::shared_ptr<SessionSlot> slot;
     // Steady-clock ticks of the last use; atomic so that expiry reads it without the slot lock.
     std::shared_ptr<std::atomic<int64_t>> last_use;
+    // Copies of the session's owner and model under mutex_, for the counts (a Reset that restarts
+    // a session may change its model; Commit updates the copy).
+    std::string tenant;
+    std::string model;
   };
-  absl::Status CapReached();  // counts the rejection
+  // The cap check under mutex_; counts the rejection.
+  absl::Status CheckRoomLocked(const std::string& tenant, int tenant_cap);
+  void Remove(std::map<std::string, Entry>::iterator it);  // under mutex_
+  void Notify();
 
   const int max_sessions_;
   const std::chrono::milliseconds idle_timeout_;
-  std::mutex mutex_;  // guards sessions_
+  std::mutex mutex_;  // guards everything below
   std::map<std::string, Entry> sessions_;
+  std::map<std::string, int> by_tenant_;  // live sessions per tenant, tenants with none erased
+  std::map<std::string, int> by_model_;   // live sessions per model that ever had one
   PeriodicTask expiry_;  // stopped first, by the destructor
 };
 

@@ -28,7 +28,7 @@ prometheus::Histogram* Stage(prometheus::Registry& registry, const std::string& 
 ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Registry>()) {
   requests_ = &prometheus::BuildCounter()
                    .Name("vts_requests_total")
-                   .Help("RPCs answered, by method and status code")
+                   .Help("RPCs answered, by method, model, tenant and status code")
                    .Register(*registry_);
   latency_ = &prometheus::BuildHistogram()
                   .Name("vts_request_latency_seconds")
@@ -58,9 +58,13 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
             "Observation-model time (Z, P, G) per belief update or decision, also counted in those");
   active_ = &prometheus::BuildGauge()
                  .Name("vts_sessions_active")
-                 .Help("Live sessions")
+                 .Help("Live sessions (across the fleet with a shared session store)")
                  .Register(*registry_)
                  .Add({});
+  active_by_model_ = &prometheus::BuildGauge()
+                          .Name("vts_sessions_active_by_model")
+                          .Help("Live sessions by model (across the fleet with a shared store)")
+                          .Register(*registry_);
   expired_ = &prometheus::BuildCounter()
                   .Name("vts_sessions_expired_total")
                   .Help("Sessions removed after the idle timeout")
@@ -68,16 +72,25 @@ ServiceMetrics::ServiceMetrics() : registry_(std::make_shared<prometheus::Regist
                   .Add({});
   rejected_ = &prometheus::BuildCounter()
                    .Name("vts_sessions_rejected_total")
-                   .Help("Session creations refused at the session cap")
-                   .Register(*registry_)
-                   .Add({});
+                   .Help("Session creations refused at the session cap or the tenant's, by tenant")
+                   .Register(*registry_);
 }
 
 void ServiceMetrics::CountRequest(const std::string& method, const std::string& model,
-                                  grpc::StatusCode code, double seconds) {
-  requests_->Add({{"method", method}, {"model", model}, {"code", wire::StatusCodeName(code)}})
+                                  const std::string& tenant, grpc::StatusCode code,
+                                  double seconds) {
+  requests_
+      ->Add({{"method", method},
+             {"model", model},
+             {"tenant", tenant},
+             {"code", wire::StatusCodeName(code)}})
       .Increment();
-  latency_->Add({{"method", method}, {"model", model}}, LatencyBuckets()).Observe(seconds);
+  latency_->Add({{"method", method}, {"model", model}, {"tenant", tenant}}, LatencyBuckets())
+      .Observe(seconds);
+}
+
+void ServiceMetrics::SetActiveSessionsByModel(const std::map<std::string, int>& by_model) {
+  for (const auto& [model, n] : by_model) active_by_model_->Add({{"model", model}}).Set(n);
 }
 
 const char* BuildVersion() { return VTS_GIT_VERSION; }

@@ -38,13 +38,21 @@ PlanningService::PlanningService(ServiceOptions options, StoreFactory make_store
   store_ = make_store ? make_store(std::move(make_agent))
                       : std::make_unique<MemorySessionStore>(options.max_sessions,
                                                              options.idle_timeout);
-  store_->on_size_changed = [this](int n) { metrics_.SetActiveSessions(n); };
+  store_->on_counts_changed = [this] { RefreshSessionGauges(); };
   store_->on_expired = [this](int n) { metrics_.AddExpiredSessions(n); };
-  store_->on_rejected = [this] { metrics_.AddRejectedSession(); };
+  store_->on_rejected = [this](const std::string& tenant) { metrics_.AddRejectedSession(tenant); };
   store_->StartExpiry();
 }
 
 PlanningService::~PlanningService() { pool_.Shutdown(); }
+
+void PlanningService::RefreshSessionGauges() {
+  std::lock_guard<std::mutex> lock(gauges_mutex_);
+  if (absl::StatusOr<int> n = store_->Count(); n.ok()) metrics_.SetActiveSessions(*n);
+  if (auto by_model = store_->CountByModel(); by_model.ok()) {
+    metrics_.SetActiveSessionsByModel(*by_model);
+  }
+}
 
 absl::Status PlanningService::LoadModels(const std::vector<ModelSource>& sources) {
   int learned = 0;
@@ -74,13 +82,14 @@ absl::Status PlanningService::LoadModels(const std::vector<ModelSource>& sources
 
 bool PlanningService::Admit(const grpc::CallbackServerContext& ctx, Call* call) {
   if (options_.tokens == nullptr) return true;
-  absl::StatusOr<std::string> tenant = options_.tokens->Authenticate(ctx);
+  absl::StatusOr<Tenant> tenant = options_.tokens->Authenticate(ctx);
   if (!tenant.ok()) {
     call->Done(tenant.status());
     return false;
   }
   // The tenant owns the sessions it creates: the stores answer NOT_FOUND to any other tenant.
-  call->set_tenant(std::move(*tenant));
+  const int cap = tenant->max_sessions > 0 ? tenant->max_sessions : options_.max_sessions_per_tenant;
+  call->set_tenant(std::move(tenant->name), cap);
   return true;
 }
 
@@ -150,7 +159,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   if (st.ok() && !restart && draining_) {
     st = absl::UnavailableError("the server is draining and accepts no new sessions");
   } else if (st.ok() && !restart) {
-    st = store_->CheckRoom();
+    st = store_->CheckRoom(call->tenant(), call->tenant_cap());
   }
   if (!st.ok()) {
     call->Done(st);
@@ -177,7 +186,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
       session.model = req->model();
       session.task = task;
       session.agent = std::move(agent);
-      VTS_ASSIGN_OR_RETURN(lease, store_->Create(std::move(session)));
+      VTS_ASSIGN_OR_RETURN(lease, store_->Create(std::move(session), call->tenant_cap()));
       call->set_session((*lease)->id);
     }
     const Session& session = **lease;

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "absl/status/status.h"
@@ -25,6 +26,9 @@ class TokenTable;
 
 struct ServiceOptions {
   int max_sessions = 1000;
+  // Each tenant's cap on its live sessions unless its line of the tokens file gives its own;
+  // 0: tenants are bounded by max_sessions alone. Needs `tokens`.
+  int max_sessions_per_tenant = 0;
   std::chrono::milliseconds idle_timeout{std::chrono::minutes(10)};
   int workers = 2;
   int queue_capacity = 64;
@@ -88,6 +92,8 @@ class PlanningService final : public v1::PlannerService::CallbackService {
 // with them); null: sessions in memory.
 using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFactory)>;
   absl::Status CheckReady() const;
+  // Sets the session gauges from the store's counts; serialized, so the last writer read last.
+  void RefreshSessionGauges();
   // False (and the call finished UNAUTHENTICATED) when tokens are required and missing or wrong.
   bool Admit(const grpc::CallbackServerContext& ctx, Call* call);
   absl::Status CheckSessionCall(const std::string& session_id) const;
@@ -119,6 +125,7 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
 
   ServiceOptions options_;
   ServiceMetrics metrics_;
+  std::mutex gauges_mutex_;  // outlives store_, whose expiry thread refreshes the gauges
   ModelRegistry registry_;  // immutable once ready_
   std::unique_ptr<SessionStore> store_;
   WorkerPool pool_;

@@ -19,6 +19,12 @@ absl::Status SessionNotFound(const std::string& id) {
       absl::StrCat("session ", wire::QuoteClientText(id), " does not exist or has expired"));
 }
 
+absl::Status TenantCapReached(const std::string& tenant, int tenant_cap) {
+  return absl::ResourceExhaustedError(
+      absl::StrCat("tenant ", wire::QuoteClientText(tenant), " has its cap of ", tenant_cap,
+                   " live sessions; close one of its sessions or retry later"));
+}
+
 std::string NewSessionId() {
   unsigned char bytes[16];
   size_t filled = 0;

@@ -10,12 +10,14 @@
 // observation is ever applied twice (docs/scaling.md).
 //
 // Errors: NOT_FOUND for an unknown, closed, expired or other tenant's session (the same message,
-// so ids cannot be probed); RESOURCE_EXHAUSTED at the session cap; DATA_LOSS for a stored session
+// so ids cannot be probed); RESOURCE_EXHAUSTED at the session cap or at the creating tenant's own
+// cap (the message names that tenant's cap, nothing of other tenants); DATA_LOSS for a stored session
 // that cannot be read back; UNAVAILABLE while the backing store cannot be reached.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -55,10 +57,11 @@ class SessionStore {
   virtual ~SessionStore() = default;
 
   // Stores a new session under a fresh id (set in `session.id`), returned leased so the caller
-  // can answer from it. RESOURCE_EXHAUSTED at the cap.
-  virtual absl::StatusOr<SessionLease> Create(Session session) = 0;
-  // Create's cap check without creating, so a Reset can be refused before it queues.
-  virtual absl::Status CheckRoom() = 0;
+  // can answer from it. RESOURCE_EXHAUSTED at the cap, or when `session.tenant` already has
+  // `tenant_cap` live sessions (tenant_cap 0: the tenant has no cap of its own).
+  virtual absl::StatusOr<SessionLease> Create(Session session, int tenant_cap) = 0;
+  // Create's cap checks without creating, so a Reset can be refused before it queues.
+  virtual absl::Status CheckRoom(const std::string& tenant, int tenant_cap) = 0;
   // The session for one call. `tenant` must be the session's owner.
   virtual absl::StatusOr<SessionLease> Acquire(const std::string& id,
                                                const std::string& tenant) = 0;
@@ -66,8 +69,10 @@ class SessionStore {
   virtual absl::Status Commit(SessionLease& lease) = 0;
   virtual absl::Status Close(const std::string& id, const std::string& tenant) = 0;
 
-  // Live sessions (across the fleet for a shared store).
+  // Live sessions (across the fleet for a shared store), in all and by model (every model that
+  // had a session, 0 once its last one ended).
   virtual absl::StatusOr<int> Count() = 0;
+  virtual absl::StatusOr<std::map<std::string, int>> CountByModel() = 0;
   // OK while the store can serve; UNAVAILABLE saying why not.
   virtual absl::Status Healthy() = 0;
   // Drops what idled past the timeout (memory: the sessions; Redis: this replica's cache, the
@@ -78,14 +83,17 @@ class SessionStore {
 
   virtual int max_sessions() const = 0;
 
-  // Observers for metrics, called outside the store's locks.
-  std::function<void(int)> on_size_changed;
+  // Observers for metrics, called outside the store's locks. on_counts_changed: the counts may
+  // have changed (memory: after every change; Redis: every second, as keys expire in Redis).
+  std::function<void()> on_counts_changed;
   std::function<void(int)> on_expired;
-  std::function<void()> on_rejected;
+  std::function<void(const std::string& tenant)> on_rejected;
 };
 
 // The error every store returns for a session the caller cannot see.
 absl::Status SessionNotFound(const std::string& id);
+// The error at a tenant's own session cap: it names that tenant and cap, nothing of others.
+absl::Status TenantCapReached(const std::string& tenant, int tenant_cap);
 // 128 bits from the operating system's CSPRNG, as 32 hex digits behind "s-".
 std::string NewSessionId();
 

@@ -276,16 +276,20 @@ def scenario_drain(args, workdir):
                              "--json", load_json],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Wait until requests are in flight; on a loaded machine the first may take a while.
-    counted = b'vts_requests_total{code="OK",method="ObserveAndPlan",model="floor/oracle"}'
+    # Without --auth_tokens_file every call is tenant "".
+    counted = b'vts_requests_total{code="OK",method="ObserveAndPlan",model="floor/oracle",tenant=""}'
     deadline = time.monotonic() + 30
     text = b""
     while counted not in text and time.monotonic() < deadline and load.poll() is None:
         time.sleep(0.2)
         text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
     if counted not in text:
-        fail("metrics lack request counts by method, model and code")
-    if b'vts_request_latency_seconds_count{method="ObserveAndPlan",model="floor/oracle"}' not in text:
-        fail("metrics lack the request latency by method and model")
+        fail("metrics lack request counts by method, model, tenant and code")
+    if (b'vts_request_latency_seconds_count{method="ObserveAndPlan",model="floor/oracle",tenant=""}'
+            not in text):
+        fail("metrics lack the request latency by method, model and tenant")
+    if b'vts_sessions_active_by_model{model="floor/oracle"} ' not in text:
+        fail("metrics lack the live sessions by model")
     # SIGTERM while the load's two sessions are live: they keep being served (session grace),
     # a new session is refused, and the server exits soon after the load closes its sessions.
     server.proc.send_signal(signal.SIGTERM)
@@ -559,22 +563,30 @@ def scenario_tls(args, workdir):
 
 
 def scenario_auth(args, workdir):
-    """--auth_tokens_file: every RPC needs a valid bearer token, health does not; SIGHUP reloads."""
+    """--auth_tokens_file: every RPC needs a valid bearer token, health does not; SIGHUP reloads.
+    Each tenant has its own session cap (the file's third field, else --max_sessions_per_tenant),
+    and the metrics count requests by tenant."""
     import grpc
     planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
     tokens = os.path.join(workdir, "tokens")
     with open(tokens, "w") as f:
-        f.write("# token tenant\nalpha-token-0123456789 alpha\n")
-    server = Server(args, workdir, "--auth_tokens_file", tokens)  # vts-health without a token
+        f.write("# token tenant [max_sessions]\nalpha-token-0123456789 alpha\n"
+                "gamma-token-0123456789 gamma 1\n")
+    metrics_port = free_port()
+    server = Server(args, workdir, "--auth_tokens_file", tokens, "--max_sessions_per_tenant", "2",
+                    "--metrics_address", f"127.0.0.1:{metrics_port}")  # vts-health without a token
     stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
 
-    def list_models(token):
+    def call(rpc, request, token):
         metadata = [] if token is None else [("authorization", "Bearer " + token)]
         try:
-            stub.ListModels(planner_pb2.ListModelsRequest(), metadata=metadata, timeout=10)
+            rpc(request, metadata=metadata, timeout=30)
             return "OK"
         except grpc.RpcError as e:
             return e.code().name
+
+    def list_models(token):
+        return call(stub.ListModels, planner_pb2.ListModelsRequest(), token)
 
     for token, expected in [(None, "UNAUTHENTICATED"), ("wrong-token-0123456789", "UNAUTHENTICATED"),
                             ("alpha-token-0123456789", "OK")]:
@@ -586,6 +598,21 @@ def scenario_auth(args, workdir):
     except grpc.RpcError as e:
         if e.code() != grpc.StatusCode.UNAUTHENTICATED:
             fail(f"Observe without a token: expected UNAUTHENTICATED, got {e.code()}")
+    reset = planner_pb2.ResetRequest(model="floor/oracle", seed=1)
+    codes = {tenant: [call(stub.Reset, reset, f"{tenant}-token-0123456789") for _ in range(3)]
+             for tenant in ["gamma", "alpha"]}
+    if codes != {"gamma": ["OK", "RESOURCE_EXHAUSTED", "RESOURCE_EXHAUSTED"],
+                 "alpha": ["OK", "OK", "RESOURCE_EXHAUSTED"]}:
+        fail(f"expected gamma's cap of 1 (its line) and alpha's of 2 (the flag), got {codes}")
+    text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
+    for series in [b'vts_requests_total{code="OK",method="Reset",model="floor/oracle",tenant="alpha"} 2',
+                   b'vts_requests_total{code="RESOURCE_EXHAUSTED",method="Reset",model="floor/oracle",'
+                   b'tenant="gamma"} 2',
+                   b'vts_requests_total{code="UNAUTHENTICATED",method="ListModels",model="",tenant=""} 2',
+                   b'vts_sessions_rejected_total{tenant="gamma"} 2',
+                   b'vts_sessions_active_by_model{model="floor/oracle"} 3', b"vts_sessions_active 3"]:
+        if series not in text:
+            fail(f"metrics lack {series.decode()}")
     with open(tokens, "w") as f:
         f.write("beta-token-0123456789 beta\n")
     server.proc.send_signal(signal.SIGHUP)
@@ -599,6 +626,11 @@ def scenario_auth(args, workdir):
     records = log_records(server.stop())
     if not any(r.get("rpc") == "ListModels" and r.get("tenant") == "beta" for r in records):
         fail("request log lines lack the tenant")
+    # A per-tenant cap without tenants is refused at start-up.
+    rc, out = run_rc([args.server_bin, "--listen", "127.0.0.1:0", "--models", args.models,
+                      "--max_sessions_per_tenant", "2"], timeout=60)
+    if rc == 0 or "needs --auth_tokens_file" not in out:
+        fail(f"--max_sessions_per_tenant without --auth_tokens_file: expected a refusal, got {rc}")
 
 
 def main():

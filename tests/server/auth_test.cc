@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "absl/strings/str_cat.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::server {
@@ -30,8 +31,9 @@ TEST(TokenTableTest, BearerTokensMapToTheirTenants) {
   auto table = TokenTable::Load(path);
   ASSERT_TRUE(table.ok()) << table.status();
   EXPECT_EQ((*table)->size(), 2);
-  EXPECT_EQ(*(*table)->Authenticate("Bearer aaaaaaaaaaaaaaaa1"), "alpha");
-  EXPECT_EQ(*(*table)->Authenticate("Bearer bbbbbbbbbbbbbbbb2"), "beta");
+  EXPECT_EQ((*table)->Authenticate("Bearer aaaaaaaaaaaaaaaa1")->name, "alpha");
+  EXPECT_EQ((*table)->Authenticate("Bearer bbbbbbbbbbbbbbbb2")->name, "beta");
+  EXPECT_EQ((*table)->Authenticate("Bearer bbbbbbbbbbbbbbbb2")->max_sessions, 0);
   for (const char* bad :
        {"", "aaaaaaaaaaaaaaaa1", "Bearer ", "Bearer aaaaaaaaaaaaaaaa", "Bearer aaaaaaaaaaaaaaaa1x",
         "bearer aaaaaaaaaaaaaaaa1", "Bearer alpha"}) {
@@ -39,8 +41,26 @@ TEST(TokenTableTest, BearerTokensMapToTheirTenants) {
   }
 }
 
+TEST(TokenTableTest, AThirdFieldIsTheTenantsSessionCapForAllItsTokens) {
+  auto table = TokenTable::Load(
+      WriteFile("aaaaaaaaaaaaaaaa1 alpha 3\naaaaaaaaaaaaaaaa2 alpha\nbbbbbbbbbbbbbbbb1 beta\n"));
+  ASSERT_TRUE(table.ok()) << table.status();
+  EXPECT_EQ((*table)->Authenticate("Bearer aaaaaaaaaaaaaaaa1")->max_sessions, 3);
+  EXPECT_EQ((*table)->Authenticate("Bearer aaaaaaaaaaaaaaaa2")->max_sessions, 3);  // a rotated token
+  EXPECT_EQ((*table)->Authenticate("Bearer bbbbbbbbbbbbbbbb1")->max_sessions, 0);
+  EXPECT_THAT(TokenTable::Load(WriteFile("aaaaaaaaaaaaaaaa1 alpha 3\naaaaaaaaaaaaaaaa2 alpha 4\n")),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("line 2: tenant 'alpha' has max_sessions 3 on line 1")));
+  for (const char* bad : {"0", "-1", "x", "2.5", "99999999999"}) {
+    EXPECT_THAT(TokenTable::Load(WriteFile(absl::StrCat("aaaaaaaaaaaaaaaa1 alpha ", bad, "\n"))),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         HasSubstr("line 1: max_sessions must be an integer >= 1")))
+        << bad;
+  }
+}
+
 TEST(TokenTableTest, MalformedFilesAreRefusedByLine) {
-  EXPECT_THAT(TokenTable::Load(WriteFile("aaaaaaaaaaaaaaaa1 alpha extra\n")),
+  EXPECT_THAT(TokenTable::Load(WriteFile("aaaaaaaaaaaaaaaa1 alpha 1 extra\n")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("line 1")));
   EXPECT_THAT(TokenTable::Load(WriteFile("# only\nshort alpha\n")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("line 2")));
@@ -55,11 +75,11 @@ TEST(TokenTableTest, ReloadTakesANewFileAndKeepsTheOldOneWhenBroken) {
   ASSERT_TRUE(table.ok()) << table.status();
   std::ofstream(path) << "cccccccccccccccc3 gamma\n";
   ASSERT_TRUE((*table)->Reload().ok());
-  EXPECT_EQ(*(*table)->Authenticate("Bearer cccccccccccccccc3"), "gamma");
+  EXPECT_EQ((*table)->Authenticate("Bearer cccccccccccccccc3")->name, "gamma");
   EXPECT_FALSE((*table)->Authenticate("Bearer aaaaaaaaaaaaaaaa1").ok());
   std::ofstream(path) << "broken\n";
   EXPECT_FALSE((*table)->Reload().ok());
-  EXPECT_EQ(*(*table)->Authenticate("Bearer cccccccccccccccc3"), "gamma");
+  EXPECT_EQ((*table)->Authenticate("Bearer cccccccccccccccc3")->name, "gamma");
 }
 
 TEST(TokenTableTest, ConstantTimeEqualsComparesWholeStrings) {

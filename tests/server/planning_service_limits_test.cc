@@ -6,10 +6,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
+#include "server/auth.h"
+#include "server/metrics_http.h"
 #include "tests/server/rpc_helpers.h"
 #include "tests/server/test_server.h"
 
@@ -69,6 +72,72 @@ TEST(PlanningServiceTest, SessionCapIsResourceExhausted) {
   v1::CloseSessionResponse closed;
   ASSERT_TRUE(stub.CloseSession(&ctx, close, &closed).ok());
   EXPECT_FALSE(Reset(stub, 4).empty());
+}
+
+// A Reset of a new floor/oracle session as the holder of `token`.
+grpc::Status ResetAs(v1::PlannerService::Stub& stub, const std::string& token) {
+  grpc::ClientContext ctx;
+  ctx.AddMetadata("authorization", "Bearer " + token);
+  v1::ResetRequest req;
+  req.set_model("floor/oracle");
+  v1::ResetResponse resp;
+  return stub.Reset(&ctx, req, &resp);
+}
+
+TEST(PlanningServiceTest, EachTenantHasItsOwnSessionCapAndMetrics) {
+  const std::string path = ::testing::TempDir() + "/tenant_tokens";
+  std::ofstream(path) << "alpha-token-0123456789 alpha 1\nbeta-token-01234567890 beta\n";
+  absl::StatusOr<std::unique_ptr<TokenTable>> tokens = TokenTable::Load(path);
+  ASSERT_TRUE(tokens.ok()) << tokens.status();
+  auto options = InProcessServer::DefaultOptions();
+  options.tokens = tokens->get();
+  options.max_sessions_per_tenant = 2;  // beta's; alpha's line gives 1
+  InProcessServer server(options);
+  auto& stub = server.stub();
+  EXPECT_TRUE(ResetAs(stub, "alpha-token-0123456789").ok());
+  ExpectCode(ResetAs(stub, "alpha-token-0123456789"), grpc::StatusCode::RESOURCE_EXHAUSTED,
+             "tenant 'alpha' has its cap of 1 live sessions");
+  // Alpha at its cap does not stop beta.
+  EXPECT_TRUE(ResetAs(stub, "beta-token-01234567890").ok());
+  EXPECT_TRUE(ResetAs(stub, "beta-token-01234567890").ok());
+  const grpc::Status third = ResetAs(stub, "beta-token-01234567890");
+  ExpectCode(third, grpc::StatusCode::RESOURCE_EXHAUSTED, "tenant 'beta' has its cap of 2");
+  EXPECT_THAT(third.error_message(), ::testing::Not(HasSubstr("alpha")));
+  EXPECT_EQ(server.service().sessions().Count().value_or(-1), 3);
+
+  const HttpAnswer scrape =
+      AnswerMetricsRequest("GET /metrics HTTP/1.1\r\n\r\n", *server.service().metrics().registry());
+  ASSERT_EQ(scrape.code, 200);
+  for (const char* series : {
+           R"(vts_requests_total{code="OK",method="Reset",model="floor/oracle",tenant="alpha"} 1)",
+           R"(vts_requests_total{code="RESOURCE_EXHAUSTED",method="Reset",model="floor/oracle",tenant="alpha"} 1)",
+           R"(vts_requests_total{code="OK",method="Reset",model="floor/oracle",tenant="beta"} 2)",
+           R"(vts_request_latency_seconds_count{method="Reset",model="floor/oracle",tenant="beta"} 3)",
+           R"(vts_sessions_rejected_total{tenant="alpha"} 1)",
+           R"(vts_sessions_rejected_total{tenant="beta"} 1)",
+           R"(vts_sessions_active_by_model{model="floor/oracle"} 3)",
+           "vts_sessions_active 3"}) {
+    EXPECT_THAT(scrape.body, HasSubstr(series));
+  }
+}
+
+TEST(PlanningServiceTest, SessionsByModelFollowResetsAndCloses) {
+  InProcessServer server;
+  auto& stub = server.stub();
+  const std::string a = Reset(stub, 1);
+  Reset(stub, 2);
+  grpc::ClientContext ctx;
+  v1::CloseSessionRequest close;
+  close.set_session_id(a);
+  v1::CloseSessionResponse closed;
+  ASSERT_TRUE(stub.CloseSession(&ctx, close, &closed).ok());
+  const HttpAnswer scrape =
+      AnswerMetricsRequest("GET /metrics HTTP/1.1\r\n\r\n", *server.service().metrics().registry());
+  // Without tokens every call is tenant "".
+  EXPECT_THAT(scrape.body,
+              HasSubstr(R"(vts_requests_total{code="OK",method="Reset",model="floor/oracle",tenant=""} 2)"));
+  EXPECT_THAT(scrape.body, HasSubstr(R"(vts_sessions_active_by_model{model="floor/oracle"} 1)"));
+  EXPECT_THAT(scrape.body, HasSubstr("vts_sessions_active 1"));
 }
 
 TEST(PlanningServiceTest, SessionCapIsCheckedBeforeQueueing) {

@@ -9,7 +9,9 @@
 
 #include <hiredis/hiredis.h>
 
+#include <map>
 #include <thread>
+#include <vector>
 
 #include "server/memory_session_store.h"
 #include "server/redis_session_store.h"
@@ -55,12 +57,16 @@ class SessionStoreTest : public ::testing::Test {
   std::unique_ptr<SessionStore> Make(int cap = 8, milliseconds idle = std::chrono::minutes(1)) {
     return maker_.Make(cap, idle);
   }
-  std::string CreateSession(SessionStore& store, const std::string& tenant = "") {
-    Session session = NewTestSession("floor/oracle", 7);
-    session.tenant = tenant;
-    absl::StatusOr<SessionLease> lease = store.Create(std::move(session));
+  std::string CreateSession(SessionStore& store, const std::string& tenant = "",
+                            int tenant_cap = 0) {
+    absl::StatusOr<SessionLease> lease = store.Create(TenantSession(tenant), tenant_cap);
     EXPECT_TRUE(lease.ok()) << lease.status();
     return lease.ok() ? (*lease)->id : "";
+  }
+  static Session TenantSession(const std::string& tenant) {
+    Session session = NewTestSession("floor/oracle", 7);
+    session.tenant = tenant;
+    return session;
   }
   Maker maker_;
 };
@@ -113,13 +119,77 @@ TYPED_TEST(SessionStoreTest, TheCapCountsLiveSessions) {
   const std::string a = this->CreateSession(*store);
   this->CreateSession(*store);
   EXPECT_EQ(store->Count().value_or(-1), 2);
-  EXPECT_EQ(store->CheckRoom().code(), absl::StatusCode::kResourceExhausted);
-  EXPECT_EQ(store->Create(NewTestSession("floor/oracle", 1)).status().code(),
+  EXPECT_EQ(store->CheckRoom("", 0).code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(store->Create(NewTestSession("floor/oracle", 1), 0).status().code(),
             absl::StatusCode::kResourceExhausted);
   ASSERT_TRUE(store->Close(a, "").ok());
   EXPECT_EQ(store->Acquire(a, "").status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(store->Count().value_or(-1), 1);
-  EXPECT_TRUE(store->CheckRoom().ok());
+  EXPECT_TRUE(store->CheckRoom("", 0).ok());
+}
+
+TYPED_TEST(SessionStoreTest, ATenantAtItsCapDoesNotStopAnother) {
+  auto store = this->Make(/*cap=*/8);
+  std::vector<std::string> rejected;
+  store->on_rejected = [&rejected](const std::string& tenant) { rejected.push_back(tenant); };
+  const std::string first = this->CreateSession(*store, "alice", /*tenant_cap=*/2);
+  this->CreateSession(*store, "alice", 2);
+  const absl::Status full = store->CheckRoom("alice", 2);
+  EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
+  // It names the tenant's own cap, nothing of the fleet's or another tenant's.
+  EXPECT_EQ(full.message(),
+            "tenant 'alice' has its cap of 2 live sessions; close one of its sessions or retry "
+            "later");
+  const absl::Status refused = store->Create(this->TenantSession("alice"), 2).status();
+  EXPECT_EQ(refused, full);
+  EXPECT_EQ(store->Count().value_or(-1), 2);  // the refused one left nothing behind
+  EXPECT_EQ(rejected, (std::vector<std::string>{"alice", "alice"}));
+  // Bob, with the same cap, and a tenant without a cap of its own are not affected.
+  EXPECT_TRUE(store->CheckRoom("bob", 2).ok());
+  this->CreateSession(*store, "bob", 2);
+  this->CreateSession(*store, "bob", 2);
+  this->CreateSession(*store, "carol", 0);
+  this->CreateSession(*store, "carol", 0);
+  this->CreateSession(*store, "carol", 0);
+  EXPECT_EQ(store->CheckRoom("bob", 2).code(), absl::StatusCode::kResourceExhausted);
+  // Another tenant's session cannot be closed to make room; alice's own can.
+  EXPECT_EQ(store->Close(first, "bob").code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store->CheckRoom("alice", 2).code(), absl::StatusCode::kResourceExhausted);
+  ASSERT_TRUE(store->Close(first, "alice").ok());
+  EXPECT_TRUE(store->CheckRoom("alice", 2).ok());
+  this->CreateSession(*store, "alice", 2);
+  EXPECT_EQ(store->Count().value_or(-1), 7);
+}
+
+TYPED_TEST(SessionStoreTest, ExpiryFreesATenantsSlots) {
+  auto store = this->Make(/*cap=*/8, /*idle=*/milliseconds(50));
+  this->CreateSession(*store, "alice", /*tenant_cap=*/1);
+  EXPECT_EQ(store->CheckRoom("alice", 1).code(), absl::StatusCode::kResourceExhausted);
+  std::this_thread::sleep_for(milliseconds(400));
+  store->ExpireIdle();
+  EXPECT_TRUE(store->CheckRoom("alice", 1).ok());
+  this->CreateSession(*store, "alice", 1);
+}
+
+TYPED_TEST(SessionStoreTest, CountsSessionsByModel) {
+  auto store = this->Make();
+  EXPECT_TRUE(store->CountByModel().value_or(std::map<std::string, int>{{"x", -1}}).empty());
+  const std::string a = this->CreateSession(*store), b = this->CreateSession(*store);
+  EXPECT_EQ(store->CountByModel().value_or(std::map<std::string, int>{}),
+            (std::map<std::string, int>{{"floor/oracle", 2}}));
+  {
+    // A Reset that restarts a session may put it on another model.
+    absl::StatusOr<SessionLease> lease = store->Acquire(b, "");
+    ASSERT_TRUE(lease.ok()) << lease.status();
+    (*lease)->model = "floor/other";
+    ASSERT_TRUE(store->Commit(*lease).ok());
+  }
+  EXPECT_EQ(store->CountByModel().value_or(std::map<std::string, int>{}),
+            (std::map<std::string, int>{{"floor/oracle", 1}, {"floor/other", 1}}));
+  ASSERT_TRUE(store->Close(a, "").ok());
+  ASSERT_TRUE(store->Close(b, "").ok());
+  EXPECT_EQ(store->CountByModel().value_or(std::map<std::string, int>{}),
+            (std::map<std::string, int>{{"floor/oracle", 0}, {"floor/other", 0}}));
 }
 
 TYPED_TEST(SessionStoreTest, IdleSessionsExpire) {
@@ -143,11 +213,32 @@ class RedisReplicasTest : public ::testing::Test {
   vts::testing::RedisServer redis_{/*persistent=*/true};
 };
 
+TEST_F(RedisReplicasTest, ATenantsCapHoldsAcrossReplicas) {
+  auto a = Replica(), b = Replica();
+  std::string first;
+  for (RedisSessionStore* replica : {a.get(), b.get()}) {
+    Session session = NewTestSession("floor/oracle", 2);
+    session.tenant = "alice";
+    absl::StatusOr<SessionLease> lease = replica->Create(std::move(session), /*tenant_cap=*/2);
+    ASSERT_TRUE(lease.ok()) << lease.status();
+    if (first.empty()) first = (*lease)->id;
+  }
+  for (RedisSessionStore* replica : {a.get(), b.get()}) {
+    const absl::Status full = replica->CheckRoom("alice", 2);
+    EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
+    EXPECT_THAT(full.message(), HasSubstr("tenant 'alice' has its cap of 2"));
+  }
+  EXPECT_TRUE(a->CheckRoom("bob", 2).ok());
+  // Closed on one replica, the slot is free on the other.
+  ASSERT_TRUE(a->Close(first, "alice").ok());
+  EXPECT_TRUE(b->CheckRoom("alice", 2).ok());
+}
+
 TEST_F(RedisReplicasTest, AnyReplicaContinuesASessionExactly) {
   auto a = Replica(), b = Replica();
   std::string id;
   {
-    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 3));
+    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 3), 0);
     ASSERT_TRUE(lease.ok()) << lease.status();
     id = (*lease)->id;
   }
@@ -176,7 +267,7 @@ TEST_F(RedisReplicasTest, TwoReplicasRacingOnOneSessionNeverBothApply) {
   auto a = Replica(), b = Replica();
   std::string id;
   {
-    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 4));
+    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 4), 0);
     ASSERT_TRUE(lease.ok());
     id = (*lease)->id;
   }
@@ -207,7 +298,7 @@ TEST_F(RedisReplicasTest, ACorruptOrTruncatedSnapshotIsDataLoss) {
   auto a = Replica();
   std::string id;
   {
-    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 5));
+    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 5), 0);
     ASSERT_TRUE(lease.ok());
     id = (*lease)->id;
   }
@@ -230,7 +321,7 @@ TEST_F(RedisReplicasTest, RedisDownIsUnavailableAndServingResumesWhenItIsBack) {
   auto a = Replica();
   std::string id;
   {
-    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 6));
+    absl::StatusOr<SessionLease> lease = a->Create(NewTestSession("floor/oracle", 6), 0);
     ASSERT_TRUE(lease.ok());
     id = (*lease)->id;
   }
