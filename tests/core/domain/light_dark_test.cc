@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/domain/domain_factory.h"
+#include "tests/testing/domain_conformance.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::domain {
@@ -315,3 +316,24 @@ TEST(LightDarkTest, FactoryBuildsLightDarkWithOverrides) {
 
 }  // namespace
 }  // namespace vts::domain
+
+namespace vts::testing {
+// The three tasks of the paper's table: the plain task, spurious traps, occlusions.
+struct LightDarkWithTraps {
+  static std::unique_ptr<const domain::Domain> Make() {
+    domain::LightDarkTask task;
+    task.extra_traps = {{1.0f, 0.5f, 0.5f, 0.5f}, {5.0f, 0.6f, 0.5f, 0.5f}};
+    return std::make_unique<domain::LightDark>(task);
+  }
+};
+struct LightDarkWithOcclusions {
+  static std::unique_ptr<const domain::Domain> Make() {
+    domain::LightDarkTask task;
+    task.noise = domain::ImageNoise::kOcclusion;
+    return std::make_unique<domain::LightDark>(task);
+  }
+};
+INSTANTIATE_TYPED_TEST_SUITE_P(LightDark, DomainConformance, DefaultConstructed<domain::LightDark>);
+INSTANTIATE_TYPED_TEST_SUITE_P(LightDarkTraps, DomainConformance, LightDarkWithTraps);
+INSTANTIATE_TYPED_TEST_SUITE_P(LightDarkOcclusions, DomainConformance, LightDarkWithOcclusions);
+}  // namespace vts::testing

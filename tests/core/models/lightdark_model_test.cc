@@ -18,6 +18,7 @@
 #include "core/eval/episode_runner.h"
 #include "core/eval/local_controller.h"
 #include "core/models/model_loader.h"
+#include "tests/testing/observation_model_conformance.h"
 
 namespace vts::models {
 namespace {
@@ -65,7 +66,7 @@ std::string RandomBundle(const LightDarkArchitecture& arch, const std::string& n
   AddMlp(t, "p_heading", arch.p_heading, rng);
   AddMlp(t, "g_dec", arch.g_dec, rng);
   AddRandom(t, "g_log_sigma", {arch.feature_dim()}, rng);
-  const std::string dir = (fs::path(testing::TempDir()) / name).string();
+  const std::string dir = (fs::path(::testing::TempDir()) / name).string();
   nlohmann::json manifest{{"domain", "lightdark"}, {"name", name}, {"architecture", arch.ToJson()},
                           {"normalization", LightDarkNormalization().ToJson()}};
   EXPECT_TRUE(WriteBundle(dir, manifest, t).ok());
@@ -178,3 +179,20 @@ TEST(LightDarkModelTest, ShippedBundleSucceeds) {
 
 }  // namespace
 }  // namespace vts::models
+
+namespace vts::testing {
+// The shipped learned Light-Dark bundle (image observations), held to the same contract as the
+// Floor models.
+struct LightDarkV3Case {
+  static std::shared_ptr<const models::ObservationModel> MakeModel() {
+    auto model = models::LoadObservationModel(
+        std::string(VTS_SOURCE_DIR) + "/models/lightdark/v3", "lightdark");
+    EXPECT_TRUE(model.ok()) << model.status();
+    return model.ok() ? *model : nullptr;
+  }
+  static std::unique_ptr<const domain::Domain> MakeDomain() {
+    return std::make_unique<domain::LightDark>();
+  }
+};
+INSTANTIATE_TYPED_TEST_SUITE_P(LightDarkV3, ObservationModelConformance, LightDarkV3Case);
+}  // namespace vts::testing

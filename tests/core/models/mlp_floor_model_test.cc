@@ -7,9 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "core/domain/floor_positioning.h"
 #include "core/models/model_loader.h"
 #include "core/training/quick_eval.h"
 #include "tests/core/models/test_bundle.h"
+#include "tests/testing/observation_model_conformance.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::models {
@@ -118,3 +120,19 @@ TEST(ShippedBundleTest, SolvesMostEpisodes) {
 
 }  // namespace
 }  // namespace vts::models
+
+namespace vts::testing {
+// The shipped learned Floor bundle, held to the same contract as the oracle.
+struct FloorV1Case {
+  static std::shared_ptr<const models::ObservationModel> MakeModel() {
+    auto model = models::LoadObservationModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v1",
+                                              "floor");
+    EXPECT_TRUE(model.ok()) << model.status();
+    return model.ok() ? *model : nullptr;
+  }
+  static std::unique_ptr<const domain::Domain> MakeDomain() {
+    return std::make_unique<domain::FloorPositioning>();
+  }
+};
+INSTANTIATE_TYPED_TEST_SUITE_P(FloorV1, ObservationModelConformance, FloorV1Case);
+}  // namespace vts::testing
