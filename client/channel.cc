@@ -2,6 +2,9 @@
 #include "client/channel.h"
 
 #include <arpa/inet.h>
+#include <grpcpp/support/client_interceptor.h>
+
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -48,9 +51,42 @@ absl::StatusOr<std::string> ChannelTarget(const std::string& server) {
   return absl::StrCat("ipv4:", absl::StrJoin(addresses, ","));
 }
 
+namespace {
+
+// Adds the token to each call's metadata. An interceptor rather than call credentials, which gRPC
+// sends only over TLS, while a loopback server may take tokens in plaintext.
+class BearerTokenInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  explicit BearerTokenInterceptor(const std::string& header) : header_(header) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(
+            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->insert({"authorization", header_});
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const std::string& header_;  // owned by the factory, which the channel keeps
+};
+
+class BearerTokenFactory final : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit BearerTokenFactory(const std::string& token) : header_("Bearer " + token) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(
+      grpc::experimental::ClientRpcInfo*) override {
+    return new BearerTokenInterceptor(header_);
+  }
+
+ private:
+  const std::string header_;
+};
+
+}  // namespace
+
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(
     const std::string& server, std::shared_ptr<grpc::ChannelCredentials> credentials,
-    int channel_id) {
+    int channel_id, const std::string& bearer_token) {
   absl::StatusOr<std::string> target = ChannelTarget(server);
   if (!target.ok()) return target.status();
   grpc::ChannelArguments args;
@@ -64,7 +100,11 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(
   }
   args.SetInt("grpc.channel_id", channel_id);
   if (credentials == nullptr) credentials = grpc::InsecureChannelCredentials();
-  return grpc::CreateCustomChannel(*target, credentials, args);
+  if (bearer_token.empty()) return grpc::CreateCustomChannel(*target, credentials, args);
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<BearerTokenFactory>(bearer_token));
+  return grpc::experimental::CreateCustomChannelWithInterceptors(*target, credentials, args,
+                                                                 std::move(interceptors));
 }
 
 }  // namespace vts::client

@@ -4,6 +4,7 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "core/util/read_file.h"
 
 ABSL_FLAG(std::string, tls_ca_file, "",
@@ -11,6 +12,8 @@ ABSL_FLAG(std::string, tls_ca_file, "",
           "plaintext)");
 ABSL_FLAG(std::string, tls_cert_file, "", "PEM client certificate for mTLS (with --tls_key_file)");
 ABSL_FLAG(std::string, tls_key_file, "", "PEM private key of --tls_cert_file");
+ABSL_FLAG(std::string, token_file, "",
+          "file holding the bearer token sent with every call (a server with --auth_tokens_file)");
 
 namespace vts::client {
 absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFromFlags() {
@@ -39,6 +42,18 @@ absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFrom
     options.pem_private_key = *private_key;
   }
   return grpc::SslCredentials(options);
+}
+
+absl::StatusOr<std::string> BearerTokenFromFlags() {
+  const std::string path = absl::GetFlag(FLAGS_token_file);
+  if (path.empty()) return std::string();
+  absl::StatusOr<std::string> text = ReadFileNamedByFlag("token_file", path);
+  if (!text.ok()) return text.status();
+  const std::string token(absl::StripAsciiWhitespace(*text));
+  if (token.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("--token_file: '", path, "' is empty"));
+  }
+  return token;
 }
 
 }  // namespace vts::client

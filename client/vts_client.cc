@@ -72,9 +72,11 @@ absl::Status Run() {
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
       client::ChannelCredentialsFromFlags();
   if (!credentials.ok()) return credentials.status();
+  absl::StatusOr<std::string> token = client::BearerTokenFromFlags();
+  if (!token.ok()) return token.status();
   remote.retry.max_retries = absl::GetFlag(FLAGS_max_retries);
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-      client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials);
+      client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, 0, *token);
   if (!channel.ok()) return channel.status();
   std::shared_ptr<v1::PlannerService::StubInterface> stub = v1::PlannerService::NewStub(*channel);
 

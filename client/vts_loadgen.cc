@@ -215,11 +215,13 @@ absl::Status Run() {
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
       vts::client::ChannelCredentialsFromFlags();
   if (!credentials.ok()) return credentials.status();
+  absl::StatusOr<std::string> token = vts::client::BearerTokenFromFlags();
+  if (!token.ok()) return token.status();
   // One channel per 16 sessions: one HTTP/2 connection would serialize on a single TCP stream.
   std::vector<std::unique_ptr<vts::v1::PlannerService::Stub>> stubs;
   for (int i = 0; i < (concurrency + 15) / 16; ++i) {
     // Distinct channel ids → distinct connections.
-    auto channel = vts::client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, i);
+    auto channel = vts::client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, i, *token);
     if (!channel.ok()) return channel.status();
     stubs.push_back(vts::v1::PlannerService::NewStub(*channel));
   }

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <thread>
 
 #include "client/retry.h"
+#include "server/auth.h"
 #include "tests/server/test_server.h"
 
 namespace vts::client {
@@ -32,6 +34,30 @@ TEST(ChannelTargetTest, BadListsSayWhichEntry) {
   const absl::Status name = ChannelTarget("127.0.0.1:5,replica2:6").status();
   EXPECT_EQ(name.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(name.message().find("'replica2:6'"), absl::string_view::npos) << name;
+}
+
+TEST(ChannelTest, ABearerTokenGoesWithEveryCall) {
+  const std::string path = ::testing::TempDir() + "/channel_tokens";
+  std::ofstream(path) << "client-token-0123456789 robots\n";
+  absl::StatusOr<std::unique_ptr<server::TokenTable>> tokens = server::TokenTable::Load(path);
+  ASSERT_TRUE(tokens.ok()) << tokens.status();
+  auto options = InProcessServer::DefaultOptions();
+  options.tokens = tokens->get();
+  InProcessServer server(options);
+  for (const auto& [token, code] : {std::pair<std::string, grpc::StatusCode>{"", grpc::UNAUTHENTICATED},
+                                    {"wrong-token-0123456789", grpc::UNAUTHENTICATED},
+                                    {"client-token-0123456789", grpc::OK}}) {
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+        MakeChannel(server.address(), nullptr, 0, token);
+    ASSERT_TRUE(channel.ok());
+    auto stub = v1::PlannerService::NewStub(*channel);
+    for (int call = 0; call < 2; ++call) {  // every call, not only the first
+      grpc::ClientContext ctx;
+      v1::ListModelsResponse resp;
+      EXPECT_EQ(stub->ListModels(&ctx, v1::ListModelsRequest(), &resp).error_code(), code)
+          << "token '" << token << "', call " << call;
+    }
+  }
 }
 
 TEST(RetryTest, OnlyFailuresOfCallsThatDidNotRunAreRetried) {
