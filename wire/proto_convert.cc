@@ -315,7 +315,13 @@ planner::PlanResult PlanFromProto(const v1::PlanResponse& proto) {
   for (const v1::RootAction& r : d.root_actions()) {
     plan.root_actions.push_back({r.action(), r.q(), r.visits()});
   }
-  plan.elapsed = std::chrono::microseconds(static_cast<int64_t>(d.elapsed_ms() * 1000.0));
+  // A server's diagnostic: a value no duration holds (NaN, infinite, negative, past int64
+  // microseconds, where the cast would be undefined) reads as zero.
+  const double elapsed_us = d.elapsed_ms() * 1000.0;
+  plan.elapsed = std::chrono::microseconds(
+      std::isfinite(elapsed_us) && elapsed_us >= 0 && elapsed_us < 9e18
+          ? static_cast<int64_t>(elapsed_us)
+          : 0);
   plan.truncated = d.truncated();
   plan.fallback = d.fallback();
   return plan;

@@ -8,6 +8,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <cmath>
+
 #include "tests/testing/status_matchers.h"
 #include "wire/limits.h"
 
@@ -245,6 +247,19 @@ TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
   EXPECT_EQ(again.root_actions[0].visits, 7);
   EXPECT_TRUE(again.truncated);
   EXPECT_EQ(response.action_vector_size(), 2);
+}
+
+// Found by fuzz_request: a server's elapsed_ms that no duration holds was cast to int64
+// (undefined; INT64_MIN microseconds on x86).
+TEST(ProtoConvertTest, PlanFromProtoReadsAnUnrepresentableElapsedTimeAsZero) {
+  for (double ms : {std::nan(""), HUGE_VAL, -HUGE_VAL, 4.7e157, -5.0}) {
+    v1::PlanResponse response;
+    response.mutable_diagnostics()->set_elapsed_ms(ms);
+    EXPECT_EQ(PlanFromProto(response).elapsed.count(), 0) << ms;
+  }
+  v1::PlanResponse response;
+  response.mutable_diagnostics()->set_elapsed_ms(2.5);
+  EXPECT_EQ(PlanFromProto(response).elapsed.count(), 2500);
 }
 
 }  // namespace
