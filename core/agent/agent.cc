@@ -1,5 +1,7 @@
 #include "core/agent/agent.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "core/util/status_macros.h"
 
@@ -112,9 +114,14 @@ absl::Status Agent::Restore(AgentState state) {
   if (!p.states.allFinite() || !p.weights.allFinite() || (p.weights.array() < 0).any()) {
     return absl::InvalidArgumentError("belief: states and weights must be finite, weights >= 0");
   }
-  if (state.belief.step < 0 || state.belief.step > domain_->spec().max_steps) {
-    return absl::InvalidArgumentError(absl::StrCat("belief: step ", state.belief.step,
-                                                   " is outside [0, ", domain_->spec().max_steps, "]"));
+  // The filter keeps weights normalized; float rounding over 10^4 particles stays far inside this.
+  if (const double sum = p.weights.cast<double>().sum(); std::abs(sum - 1.0) > 1e-3) {
+    return absl::InvalidArgumentError(absl::StrCat("belief: weights sum to ", sum, ", not 1"));
+  }
+  // No upper bound: Observe does not stop at the domain's max_steps, and a session a client keeps
+  // going past it must restore too.
+  if (state.belief.step < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("belief: step ", state.belief.step, " is negative"));
   }
   if (state.last_features.has_value() &&
       (state.last_features->size() != model_->specs().feature_dim ||

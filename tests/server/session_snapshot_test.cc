@@ -77,6 +77,21 @@ TEST(SessionSnapshotTest, ASessionBeforeItsFirstObservationRoundTrips) {
   EXPECT_FALSE(restored->agent->has_observation());
 }
 
+// An episode the client keeps going past the domain's step limit is still a session the store
+// must hand back (the agent does not stop at max_steps).
+TEST(SessionSnapshotTest, ASessionPastTheStepLimitRoundTrips) {
+  Session session = NewTestSession("floor/oracle", 2);
+  const Observation o = Observation::FromValues(testing::kObservation);
+  ASSERT_TRUE(session.agent->Observe(std::nullopt, o).ok());
+  const int limit = session.agent->domain().spec().max_steps;
+  for (int t = 0; t <= limit; ++t) ASSERT_TRUE(session.agent->Observe(0, o).ok());
+  ASSERT_EQ(session.agent->belief().step, limit + 1);
+  absl::StatusOr<Session> restored =
+      ParseSession("s-test", SerializeSession(session), TestAgentFactory());
+  ASSERT_TRUE(restored.ok()) << restored.status();
+  EXPECT_EQ(restored->agent->belief().step, limit + 1);
+}
+
 TEST(SessionSnapshotTest, EveryTruncationIsDataLoss) {
   Session session = NewTestSession("floor/oracle", 2);
   ASSERT_TRUE(session.agent->Observe(std::nullopt, Observation::FromValues(testing::kObservation)).ok());

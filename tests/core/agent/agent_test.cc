@@ -149,6 +149,16 @@ TEST(AgentStateTest, RestoreRejectsAStateThatDoesNotFitAndChangesNothing) {
   wrong = before;
   wrong.belief.particles.weights[0] = NAN;
   EXPECT_THAT(agent->Restore(wrong), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("finite")));
+  // Found by fuzz_snapshot: weights that are not normalized (all zero, or summing to 1.23) were
+  // restored, and the filter and planner then drew from a belief that is no distribution.
+  wrong = before;
+  wrong.belief.particles.weights.setZero();
+  EXPECT_THAT(agent->Restore(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("weights sum to 0")));
+  wrong = before;
+  wrong.belief.particles.weights[0] += 0.23f;
+  EXPECT_THAT(agent->Restore(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("weights sum to 1.23")));
   wrong = before;
   wrong.last_features = Features::Zero(3);
   EXPECT_THAT(agent->Restore(wrong),
