@@ -85,7 +85,7 @@ HttpAnswer AnswerMetricsRequest(const std::string& request_head,
     return {400, "malformed request line\n"};
   }
   if (parts[0] != "GET" && parts[0] != "HEAD") return {405, "only GET and HEAD\n"};
-  const std::string_view path = parts[1].substr(0, parts[1].find('?'));
+  const std::string path = parts[1].substr(0, parts[1].find('?'));  // owned: substr is a temporary
   if (path != "/metrics") return {404, "not found; metrics are at /metrics\n"};
   answer.head_only = parts[0] == "HEAD";
   answer.body = prometheus::TextSerializer().Serialize(registry.Collect());
