@@ -114,6 +114,16 @@ absl::Status Agent::Restore(AgentState state) {
   if (!p.states.allFinite() || !p.weights.allFinite() || (p.weights.array() < 0).any()) {
     return absl::InvalidArgumentError("belief: states and weights must be finite, weights >= 0");
   }
+  // Transitions and proposals keep particles in the domain's box (the conformance tests check
+  // both); the leaf values and walls assume it, and a far-off state overflowed their arithmetic.
+  const domain::DomainSpec& spec = domain_->spec();
+  for (int i = 0; i < p.size(); ++i) {
+    if ((p.states.row(i).transpose().array() < spec.state_lower.array()).any() ||
+        (p.states.row(i).transpose().array() > spec.state_upper.array()).any()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("belief: particle ", i, " lies outside the domain's state bounds"));
+    }
+  }
   // The filter keeps weights normalized; float rounding over 10^4 particles stays far inside this.
   if (const double sum = p.weights.cast<double>().sum(); std::abs(sum - 1.0) > 1e-3) {
     return absl::InvalidArgumentError(absl::StrCat("belief: weights sum to ", sum, ", not 1"));

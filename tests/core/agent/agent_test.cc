@@ -159,6 +159,12 @@ TEST(AgentStateTest, RestoreRejectsAStateThatDoesNotFitAndChangesNothing) {
   wrong.belief.particles.weights[0] += 0.23f;
   EXPECT_THAT(agent->Restore(wrong),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("weights sum to 1.23")));
+  // Found by fuzz_snapshot: a state far outside the domain overflowed Light-Dark's leaf value
+  // (a float-to-int cast of an infinite step count).
+  wrong = before;
+  wrong.belief.particles.states(1, 0) = 1e30f;
+  EXPECT_THAT(agent->Restore(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("particle 1 lies outside")));
   wrong = before;
   wrong.last_features = Features::Zero(3);
   EXPECT_THAT(agent->Restore(wrong),
