@@ -18,6 +18,8 @@ endif()
 option(VTS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VTS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(VTS_WITH_TORCH "Build the LibTorch trainer when LibTorch is installed" ON)
+# scripts/fuzz.sh: the libFuzzer targets of fuzz/, in a clang build tree of their own.
+option(VTS_FUZZ "Build the libFuzzer targets (clang only) instead of registering their ctest runs" OFF)
 # scripts/sanitize.sh: "address,undefined" or "thread" instruments our code (not the Debian
 # libraries it links).
 set(VTS_SANITIZE "" CACHE STRING "-fsanitize= value for every target, empty for none")
@@ -61,3 +63,5 @@ endif()
 if(VTS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# The fuzz targets (VTS_FUZZ) or, in a normal tree with tests, their ctest runs.
+add_subdirectory(fuzz)

@@ -1,0 +1,95 @@
+// File: fuzz_env.h
+// What the fuzz targets share: the models the service hosts (the Floor oracle and the bundles in
+// models/), loaded and warmed once per process as vts-server does it; the agent factory that
+// builds a session as Reset does (settings overlaid on the domain's tuned defaults) and rebuilds a
+// stored one; and Fail(), which turns a broken invariant into a crash so that libFuzzer keeps the
+// input like any other finding.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <initializer_list>
+#include <string>
+
+#include <google/protobuf/stubs/logging.h>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "core/agent/tuned_options.h"
+#include "core/util/status_macros.h"
+#include "server/model_registry.h"
+#include "server/session_ops.h"
+#include "server/session_snapshot.h"
+#include "wire/proto_convert.h"
+
+namespace vts::fuzz {
+
+[[noreturn]] inline void Fail(const std::string& what) {
+  std::fprintf(stderr, "fuzz invariant broken: %s\n", what.c_str());
+  std::abort();
+}
+
+// Every model vts-server would serve from the repository's models/ (VTS_SOURCE_DIR is the source
+// tree, set by fuzz/CMakeLists.txt).
+inline const server::ModelRegistry& Registry() {
+  static const server::ModelRegistry* registry = [] {
+    // Parse errors are the fuzzer's daily bread; protobuf need not log each one.
+    google::protobuf::SetLogHandler(nullptr);
+    auto* r = new server::ModelRegistry();
+    for (const server::ModelSource& source : server::ListModelSources(VTS_SOURCE_DIR "/models")) {
+      absl::StatusOr<server::ModelEntry> entry = server::LoadAndWarm(source);
+      if (!entry.ok()) Fail(absl::StrCat("model ", source.name, ": ", entry.status().ToString()));
+      r->Add(std::move(*entry));
+    }
+    return r;
+  }();
+  return *registry;
+}
+
+// As PlanningService::MakeAgent: UNAVAILABLE for a model this process does not host.
+inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
+    const std::string& model, const v1::PlannerSettings& settings,
+    const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) {
+  absl::StatusOr<const server::ModelEntry*> entry = Registry().Find(model);
+  if (!entry.ok()) return absl::UnavailableError("this process does not host the model");
+  absl::StatusOr<agent::AgentOptions> options =
+      wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name));
+  if (!options.ok()) return options.status();
+  return server::MakeSessionAgent(**entry, task, *options, seed);
+}
+
+inline server::SessionAgentFactory AgentFactory() {
+  return [](const std::string& model, const v1::PlannerSettings& settings,
+            const v1::FilterSettings& filter, const domain::TaskOverrides& task) {
+    return MakeAgent(model, settings, filter, task, 0);
+  };
+}
+
+// A failed call must say what was wrong with a code from `allowed` and a short message (client
+// text is quoted as a prefix only, wire/client_text.h).
+inline void CheckCleanError(const absl::Status& status,
+                            std::initializer_list<absl::StatusCode> allowed, const char* where) {
+  if (status.ok()) return;
+  bool known = false;
+  for (absl::StatusCode code : allowed) known |= status.code() == code;
+  if (!known) Fail(absl::StrCat(where, ": unexpected status ", status.ToString()));
+  if (status.message().empty()) Fail(absl::StrCat(where, ": error without a message"));
+  if (status.message().size() > 600) {
+    Fail(absl::StrCat(where, ": error message of ", status.message().size(), " bytes"));
+  }
+}
+
+// The belief a session keeps must stay a finite, normalized particle set.
+inline void CheckBelief(const agent::Agent& agent, const char* where) {
+  const ParticleSet& p = agent.belief().particles;
+  if (p.size() != agent.options().filter.num_particles || p.dim() != agent.domain().spec().state_dim) {
+    Fail(absl::StrCat(where, ": belief of ", p.size(), "x", p.dim()));
+  }
+  if (!p.states.allFinite() || !p.weights.allFinite() || (p.weights.array() < 0).any()) {
+    Fail(absl::StrCat(where, ": non-finite or negative belief"));
+  }
+  const double sum = p.weights.cast<double>().sum();
+  if (std::abs(sum - 1.0) > 1e-3) Fail(absl::StrCat(where, ": weights sum to ", sum));
+}
+
+}  // namespace vts::fuzz
