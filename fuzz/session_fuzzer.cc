@@ -8,9 +8,9 @@
 // request message. Op (low 3 bits): 0 Reset, 1 Observe, 2 Plan, 3 ObserveAndPlan, 4 GetBelief,
 // 5 CloseSession, 6 ObserveAndPlan with the observation replaced by one the session's domain
 // senses at its first particle (so beliefs move as in an episode); bit 7: the call comes from a
-// second tenant. A session_id of one byte b names the (b mod n)-th session created so far (ids are
-// random). To keep one input fast: a store holds at most 4 sessions, plans stop after 16
-// simulations, and a session has at most 32 particles in its belief and per tree node (32 when
+// second tenant (capped at 2 sessions of the store's 4). A session_id of one byte b names the
+// (b mod n)-th session created so far (ids are random). To keep one input fast, plans stop after
+// 16 simulations, and a session has at most 32 particles in its belief and per tree node (32 when
 // the Reset leaves them unset; calls asking for more are skipped).
 //
 // Invariants, after every call: errors are clean statuses of the expected codes; a failed call
@@ -35,6 +35,8 @@ using server::Session;
 using server::SessionLease;
 
 constexpr int kMaxSessions = 4;
+// The second tenant has a cap of its own (2 sessions); the first has none but the store's.
+int TenantCap(const std::string& tenant) { return tenant.empty() ? 0 : 2; }
 constexpr int kMaxParticles = 32;  // belief and tree nodes
 constexpr int64_t kPlanQueries = 16;
 
@@ -97,7 +99,7 @@ absl::Status Driver::Reset(v1::ResetRequest req, const std::string& tenant) {
                           .status());
   VTS_ASSIGN_OR_RETURN(const domain::TaskOverrides task, wire::TaskFromProto(req.task(), "task"));
   const bool restart = !req.session_id().empty();
-  if (!restart) VTS_RETURN_IF_ERROR(store_.CheckRoom());
+  if (!restart) VTS_RETURN_IF_ERROR(store_.CheckRoom(tenant, TenantCap(tenant)));
   VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
                        MakeAgent(req.model(), req.settings(), req.filter(), task, req.seed()));
   std::optional<SessionLease> lease;
@@ -115,7 +117,7 @@ absl::Status Driver::Reset(v1::ResetRequest req, const std::string& tenant) {
     session.model = req.model();
     session.task = task;
     session.agent = std::move(agent);
-    VTS_ASSIGN_OR_RETURN(lease, store_.Create(std::move(session)));
+    VTS_ASSIGN_OR_RETURN(lease, store_.Create(std::move(session), TenantCap(tenant)));
     ids_.push_back((*lease)->id);
   }
   CheckSession(**lease, "Reset");
