@@ -17,19 +17,22 @@
 namespace vts::models {
 namespace {
 
-std::shared_ptr<const ObservationModel> Model() {
-  static std::shared_ptr<const ObservationModel> model = [] {
+// The bundle ($VTS_LD_MODEL or the shipped v3) and the agent options it carries.
+const LoadedModel& Loaded() {
+  static const LoadedModel loaded = [] {
     const char* env = std::getenv("VTS_LD_MODEL");
     const std::string dir = env ? env : std::string(VTS_SOURCE_DIR) + "/models/lightdark/v3";
-    auto m = LoadObservationModel(dir, "lightdark");
+    auto m = LoadModel(dir, "lightdark");
     if (!m.ok()) {
       std::fprintf(stderr, "cannot load %s: %s\n", dir.c_str(), m.status().ToString().c_str());
       std::abort();
     }
     return *m;
   }();
-  return model;
+  return loaded;
 }
+
+std::shared_ptr<const ObservationModel> Model() { return Loaded().model; }
 
 Observation DarkImage(Rng& rng) {
   const domain::LightDark domain;
@@ -81,7 +84,9 @@ BENCHMARK(BM_Propose30)->Unit(benchmark::kMicrosecond);
 
 void BM_PlanningDecision(benchmark::State& state) {
   auto domain = std::make_shared<const domain::LightDark>();
-  auto agent = agent::Agent::Create(domain, Model(), agent::TunedAgentOptions("lightdark"));
+  auto options = agent::TunedAgentOptions(Loaded().agent_defaults, "lightdark bench");
+  if (!options.ok()) std::abort();
+  auto agent = agent::Agent::Create(domain, Model(), *options);
   if (!agent.ok()) std::abort();
   Rng rng(1);
   (*agent)->Reset(1);

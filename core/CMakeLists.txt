@@ -2,7 +2,6 @@
 # Depends on Eigen, abseil and OpenCV only; never on gRPC, protobuf or LibTorch.
 add_library(vts_core
   agent/agent.cc
-  agent/tuned_options.cc
   util/progress_bar.cc
   belief/particle_belief.cc
   belief/particle_filter.cc

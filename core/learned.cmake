@@ -1,9 +1,11 @@
 # Learned observation models (included from core/CMakeLists.txt).
-#   vts_models    bundle format, torch-free Eigen/AVX2 inference, model loader (links vts_core only)
+#   vts_models    bundle format, torch-free Eigen/AVX2 inference, model loader and the agent
+#                 options a bundle's manifest carries (links vts_core only)
 #   vts_quick_eval  seeded Floor episodes on any model (torch-free)
 #   vts_training  LibTorch networks, data and trainer: the only target that finds Torch
 #   vts-train     the trainer binary
 add_library(vts_models
+  agent/tuned_options.cc
   models/bundle.cc
   models/mlp.cc
   models/mlp_floor_model.cc

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/domain_factory.h"
 #include "core/models/model_loader.h"
 #include "core/models/timed_observation_model.h"
@@ -21,9 +22,7 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir) {
   for (const std::string domain : {"floor"}) {  // domains with an analytic oracle
     sources.push_back(
         {domain + "/oracle", domain,
-         [domain]() -> absl::StatusOr<std::shared_ptr<const models::ObservationModel>> {
-           return models::LoadObservationModel("oracle", domain);
-         }});
+         [domain]() { return models::LoadModel("oracle", domain); }});
   }
   if (models_dir.empty()) return sources;
   absl::StatusOr<std::vector<models::BundleInfo>> bundles = models::ListModels(models_dir);
@@ -37,7 +36,7 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir) {
   }
   for (const models::BundleInfo& info : *bundles) {
     sources.push_back({info.name, info.domain,
-                       [info]() { return models::LoadObservationModel(info.path, info.domain); }});
+                       [info]() { return models::LoadModel(info.path, info.domain); }});
   }
   return sources;
 }
@@ -46,12 +45,14 @@ absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
   ModelEntry entry;
   entry.name = source.name;
   entry.domain_name = source.domain;
-  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const models::ObservationModel> model, source.load());
-  entry.model = std::make_shared<models::TimedObservationModel>(std::move(model));
+  VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded, source.load());
+  entry.model = std::make_shared<models::TimedObservationModel>(std::move(loaded.model));
+  VTS_ASSIGN_OR_RETURN(entry.defaults, agent::TunedAgentOptions(loaded.agent_defaults, source.name));
   VTS_ASSIGN_OR_RETURN(std::unique_ptr<domain::Domain> d, domain::MakeDomain(source.domain));
   entry.default_domain = std::move(d);
 
-  VTS_ASSIGN_OR_RETURN(auto agent, agent::Agent::Create(entry.default_domain, entry.model, {}));
+  VTS_ASSIGN_OR_RETURN(auto agent,
+                       agent::Agent::Create(entry.default_domain, entry.model, entry.defaults));
   agent->Reset(0);
   Rng rng;
   rng.Seed(0);

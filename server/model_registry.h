@@ -13,15 +13,16 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/agent/agent.h"
 #include "core/domain/domain.h"
-#include "core/models/observation_model.h"
+#include "core/models/model_loader.h"
 
 namespace vts::server {
 
 struct ModelSource {
   std::string name;    // the name clients pass to Reset, e.g. "floor/oracle"
   std::string domain;  // DomainSpec::name
-  std::function<absl::StatusOr<std::shared_ptr<const models::ObservationModel>>()> load;
+  std::function<absl::StatusOr<models::LoadedModel>()> load;
 };
 
 struct ModelEntry {
@@ -29,6 +30,8 @@ struct ModelEntry {
   std::string domain_name;
   std::shared_ptr<const models::ObservationModel> model;
   std::shared_ptr<const domain::Domain> default_domain;  // the domain without task overrides
+  // What a session starts from before its settings: the bundle's agent_defaults over the paper's.
+  agent::AgentOptions defaults;
 };
 
 // Oracle models, then the bundles under `models_dir` sorted by name (an empty or missing directory

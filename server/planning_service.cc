@@ -9,7 +9,6 @@
 #include "server/planning_service.h"
 
 #include "absl/strings/str_cat.h"
-#include "core/agent/tuned_options.h"
 #include "core/util/status_macros.h"
 #include "server/auth.h"
 #include "server/call.h"
@@ -109,7 +108,7 @@ absl::StatusOr<std::unique_ptr<agent::Agent>> PlanningService::MakeAgent(
   }
   VTS_ASSIGN_OR_RETURN(
       agent::AgentOptions options,
-      wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name)));
+      wire::ApplySettings(settings, filter, (*entry)->defaults));
   return MakeSessionAgent(**entry, task, options, seed);
 }
 
@@ -150,9 +149,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
   if (st.ok()) call->set_model(req->model());
   if (st.ok()) {
-    st = wire::ApplySettings(req->settings(), req->filter(),
-                             agent::TunedAgentOptions((*entry)->domain_name))
-             .status();
+    st = wire::ApplySettings(req->settings(), req->filter(), (*entry)->defaults).status();
   }
   if (st.ok()) st = (task = wire::TaskFromProto(req->task(), "task")).status();
   const bool restart = !req->session_id().empty();

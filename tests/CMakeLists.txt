@@ -22,7 +22,6 @@ vts_add_test(testing/test_doubles_test)
 vts_add_test(core/models/floor_oracle_model_test)
 vts_add_test(core/models/timed_observation_model_test)
 vts_add_test(core/agent/agent_test)
-vts_add_test(core/agent/tuned_options_test)
 vts_add_test(core/eval/episode_runner_test LIBS vts_eval)
 vts_add_test(core/eval/render_test LIBS vts_eval)
 # No file names the spec folder outside the repository; every docs/<name>.md §N pointer resolves.

@@ -4,6 +4,8 @@ vts_add_test(core/models/bundle_test LIBS vts_models)
 vts_add_test(core/models/mlp_floor_model_test LIBS vts_models vts_quick_eval)
 target_compile_definitions(core_models_mlp_floor_model_test PRIVATE
   VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vts_add_test(core/agent/tuned_options_test LIBS vts_models)
+target_compile_definitions(core_agent_tuned_options_test PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET vts_training)
   # Torch's imported targets are directory-scoped: find it here too.
   find_package(Torch REQUIRED)

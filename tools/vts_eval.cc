@@ -31,15 +31,16 @@ ABSL_FLAG(int, first_episode, 0,
           "index of the first episode (seeds derive from the index: --first_episode 35 --episodes 1 "
           "--render DIR replays episode 35 of a longer run)");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
-// Unset, these three take the domain's tuned values (core/agent/tuned_options.h).
+// Unset, these three take the model's tuned values (its bundle's agent_defaults,
+// core/agent/tuned_options.h).
 ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
           "filter: particles drawn from P(o) at every resampling, at least "
-          "(default: tuned, 3 for lightdark, 0 otherwise)");
+          "(default: the bundle's agent_defaults, 3 for lightdark/v3, else 0)");
 ABSL_FLAG(std::optional<double>, max_backup, std::nullopt,
           "planner: weight of the best action value in backups, 0 = the Monte Carlo mean "
-          "(default: tuned, 0.75 for lightdark, 0 otherwise)");
+          "(default: the bundle's agent_defaults, 0.75 for lightdark/v3, else 0)");
 ABSL_FLAG(std::optional<double>, exploration, std::nullopt,
-          "planner: UCB exploration constant c (default: tuned)");
+          "planner: UCB exploration constant c (default: the bundle's agent_defaults, else 10)");
 ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
 ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
 ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
@@ -59,11 +60,13 @@ absl::Status Run() {
   auto domain_or = domain::MakeDomain(domain_name);
   if (!domain_or.ok()) return domain_or.status();
   std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
-  auto model_or = models::LoadObservationModel(absl::GetFlag(FLAGS_model), domain->spec().name);
-  if (!model_or.ok()) return model_or.status();
-  std::shared_ptr<const models::ObservationModel> model = *model_or;
+  const std::string model_flag = absl::GetFlag(FLAGS_model);
+  VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded,
+                       models::LoadModel(model_flag, domain->spec().name));
+  std::shared_ptr<const models::ObservationModel> model = loaded.model;
 
-  agent::AgentOptions options = agent::TunedAgentOptions(domain->spec().name);
+  VTS_ASSIGN_OR_RETURN(agent::AgentOptions options,
+                       agent::TunedAgentOptions(loaded.agent_defaults, model_flag));
   const std::string planner_name = absl::GetFlag(FLAGS_planner);
   if (planner_name == "greedy") {
     options.planner_kind = agent::PlannerKind::kGreedy;

@@ -1,13 +1,105 @@
 // File: tuned_options.cc
+// A table from manifest key to option field; unknown keys are errors so that a typo in a bundle
+// fails its load instead of silently planning with the paper's value.
 #include "core/agent/tuned_options.h"
 
-namespace vts::agent {
+#include <functional>
+#include <map>
+#include <type_traits>
 
-AgentOptions TunedAgentOptions(std::string_view domain_name) {
+#include "absl/strings/str_cat.h"
+
+namespace vts::agent {
+namespace {
+
+using Json = nlohmann::json;
+
+// One section's fields: each setter returns false when the JSON value has the wrong kind.
+template <typename Options>
+using Fields = std::map<std::string, std::function<bool(const Json&, Options&)>>;
+
+template <typename Options, typename T>
+std::function<bool(const Json&, Options&)> Field(T Options::*member) {
+  return [member](const Json& v, Options& o) {
+    if constexpr (std::is_integral_v<T>) {
+      if (!v.is_number_integer()) return false;
+    } else {
+      if (!v.is_number()) return false;
+    }
+    o.*member = v.get<T>();
+    return true;
+  };
+}
+
+const Fields<planner::PlannerOptions>& PlannerFields() {
+  using P = planner::PlannerOptions;
+  static const auto* fields = new Fields<P>{
+      {"max_queries", Field(&P::max_queries)},
+      {"exploration", Field(&P::exploration)},
+      {"action_widening_k", Field(&P::action_widening_k)},
+      {"action_widening_alpha", Field(&P::action_widening_alpha)},
+      {"observation_widening_k", Field(&P::observation_widening_k)},
+      {"observation_widening_alpha", Field(&P::observation_widening_alpha)},
+      {"particles_per_node", Field(&P::particles_per_node)},
+      {"max_depth", Field(&P::max_depth)},
+      {"max_backup", Field(&P::max_backup)},
+  };
+  return *fields;
+}
+
+const Fields<belief::FilterOptions>& FilterFields() {
+  using F = belief::FilterOptions;
+  static const auto* fields = new Fields<F>{
+      {"num_particles", Field(&F::num_particles)},
+      {"resample_every", Field(&F::resample_every)},
+      {"proposal_fraction", Field(&F::proposal_fraction)},
+      {"proposal_decay", Field(&F::proposal_decay)},
+      {"min_proposals", Field(&F::min_proposals)},
+  };
+  return *fields;
+}
+
+template <typename Options>
+absl::Status ApplySection(const Json& section, const Fields<Options>& fields,
+                          const std::string& path, Options& options) {
+  if (!section.is_object()) return absl::InvalidArgumentError(absl::StrCat(path, " is not an object"));
+  for (const auto& [key, value] : section.items()) {
+    auto it = fields.find(key);
+    if (it == fields.end()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ".", key, " is not an option"));
+    }
+    if (!it->second(value, options)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".", key, " is ", value.dump().substr(0, 40), "; not a number of its kind"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<AgentOptions> TunedAgentOptions(const Json& agent_defaults,
+                                               const std::string& where) {
   AgentOptions options;
-  if (domain_name == "lightdark") {
-    options.planner.max_backup = 0.75;
-    options.filter.min_proposals = 3;
+  if (agent_defaults.is_null()) return options;
+  const std::string path = absl::StrCat(where, ": agent_defaults");
+  if (!agent_defaults.is_object()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, " is not an object"));
+  }
+  for (const auto& [key, section] : agent_defaults.items()) {
+    absl::Status applied;
+    if (key == "planner") {
+      applied = ApplySection(section, PlannerFields(), path + ".planner", options.planner);
+    } else if (key == "filter") {
+      applied = ApplySection(section, FilterFields(), path + ".filter", options.filter);
+    } else {
+      applied = absl::InvalidArgumentError(
+          absl::StrCat(path, ".", key, " is not a section (planner, filter)"));
+    }
+    if (!applied.ok()) return applied;
+  }
+  if (absl::Status valid = options.Validate(); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", valid.message()));
   }
   return options;
 }

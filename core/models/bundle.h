@@ -1,8 +1,9 @@
 // File: bundle.h
 // A model bundle is a folder models/<name>/<version>/ holding manifest.json (domain, architecture,
-// normalization constants, training metadata, the list of tensors with their shapes) and a weights
-// file in a small torch-free binary format: magic "VTSWGT01", tensor count, then per tensor its
-// name, rank, dims and float32 data, and a trailing FNV-1a checksum of everything before it.
+// normalization constants, training metadata, optional agent defaults, the list of tensors with
+// their shapes) and a weights file in a small torch-free binary format: magic "VTSWGT01", tensor
+// count, then per tensor its name, rank, dims and float32 data, and a trailing FNV-1a checksum of
+// everything before it.
 // ReadBundle validates the files (missing, truncated, corrupt, shapes against the manifest) and
 // returns a clear status; interpreting the architecture is the concrete model's job.
 #pragma once
@@ -34,6 +35,8 @@ struct Bundle {
 
 inline constexpr char kManifestFile[] = "manifest.json";
 inline constexpr char kWeightsFile[] = "weights.bin";
+// The manifest's optional per-model agent configuration (core/agent/tuned_options.h).
+inline constexpr char kAgentDefaultsKey[] = "agent_defaults";
 
 // Writes `tensors` to a weights file.
 absl::Status WriteWeights(const std::string& file, const TensorMap& tensors);

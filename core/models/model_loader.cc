@@ -4,34 +4,40 @@
 #include "core/models/lightdark_model.h"
 #include "core/models/mlp_floor_model.h"
 #include "core/models/oracle_factory.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 
-absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
-    const std::string& path_or_oracle, const std::string& domain) {
+absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
+                                      const std::string& domain) {
+  LoadedModel loaded;
   if (path_or_oracle == "oracle") {
-    auto oracle = MakeOracleModel(domain);
-    if (!oracle.ok()) return oracle.status();
-    return std::shared_ptr<const ObservationModel>(std::move(*oracle));
+    VTS_ASSIGN_OR_RETURN(loaded.model, MakeOracleModel(domain));
+    return loaded;
   }
-  auto bundle = ReadBundle(path_or_oracle, domain);
-  if (!bundle.ok()) return bundle.status();
+  VTS_ASSIGN_OR_RETURN(const Bundle bundle, ReadBundle(path_or_oracle, domain));
+  if (bundle.manifest.contains(kAgentDefaultsKey)) {
+    loaded.agent_defaults = bundle.manifest[kAgentDefaultsKey];
+  }
   const std::string type =
-      bundle->manifest.contains("architecture") && bundle->manifest["architecture"].is_object()
-          ? bundle->manifest["architecture"].value("type", "")
+      bundle.manifest.contains("architecture") && bundle.manifest["architecture"].is_object()
+          ? bundle.manifest["architecture"].value("type", "")
           : "";
   if (type == kFloorArchitectureType) {
-    auto model = MlpFloorModel::FromBundle(*bundle);
-    if (!model.ok()) return model.status();
-    return std::shared_ptr<const ObservationModel>(std::move(*model));
+    VTS_ASSIGN_OR_RETURN(loaded.model, MlpFloorModel::FromBundle(bundle));
+  } else if (type == kLightDarkArchitectureType) {
+    VTS_ASSIGN_OR_RETURN(loaded.model, LightDarkModel::FromBundle(bundle));
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("model bundle ", path_or_oracle,
+                                                   " has unknown architecture type '", type, "'"));
   }
-  if (type == kLightDarkArchitectureType) {
-    auto model = LightDarkModel::FromBundle(*bundle);
-    if (!model.ok()) return model.status();
-    return std::shared_ptr<const ObservationModel>(std::move(*model));
-  }
-  return absl::InvalidArgumentError(absl::StrCat("model bundle ", path_or_oracle,
-                                                 " has unknown architecture type '", type, "'"));
+  return loaded;
+}
+
+absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
+    const std::string& path_or_oracle, const std::string& domain) {
+  VTS_ASSIGN_OR_RETURN(LoadedModel loaded, LoadModel(path_or_oracle, domain));
+  return std::move(loaded.model);
 }
 
 }  // namespace vts::models

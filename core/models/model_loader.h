@@ -9,14 +9,28 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "absl/status/statusor.h"
 #include "core/models/bundle.h"
 #include "core/models/observation_model.h"
 
 namespace vts::models {
 
+// A model and the per-model configuration its bundle carries: the manifest's "agent_defaults"
+// (planner and filter values the model was tuned with, read by agent::TunedAgentOptions; null
+// for an oracle or a bundle without one).
+struct LoadedModel {
+  std::shared_ptr<const ObservationModel> model;
+  nlohmann::json agent_defaults;
+};
+
 // `path_or_oracle`: "oracle" or a bundle folder. `domain`: the DomainSpec::name the caller will use
 // the model with; a bundle for another domain is INVALID_ARGUMENT. Other errors as ReadBundle.
+absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
+                                      const std::string& domain = "floor");
+
+// LoadModel's model alone, for callers that run no agent (inference tests, training checks).
 absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
     const std::string& path_or_oracle, const std::string& domain = "floor");
 

@@ -23,7 +23,7 @@ struct PlannerOptions {
   int max_depth = 10;
   // What a belief node passes up to its parent's Q: (1 − w)·the sampled return + w·its best
   // action value. 0 is the spec's Monte Carlo mean; next to a trap it lets random widening drag
-  // the value of approaching below waiting, so Light-Dark is tuned to 0.75 (TunedAgentOptions).
+  // the value of approaching below waiting, so lightdark/v3's manifest sets 0.75 (TunedAgentOptions).
   double max_backup = 0.0;
   belief::LikelihoodRule likelihood_rule = belief::LikelihoodRule::kDensityRatio;
 

@@ -44,7 +44,8 @@ TrainingSetup Setup(const FloorTrainOptions& o) {
                {"g_lr", o.g_lr},
                {"g_beta", o.g_beta},
                {"g_states", o.g_states},
-               {"g_obs_per_state", o.g_obs_per_state}}};
+               {"g_obs_per_state", o.g_obs_per_state}},
+          Json()};  // no agent_defaults: Floor bundles are served with the paper's options
 }
 
 class FloorTask final : public TrainingTask {

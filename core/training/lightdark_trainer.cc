@@ -170,7 +170,10 @@ TrainingSetup Setup(const LightDarkTrainOptions& o) {
                {"g_obs_per_state", o.g_obs_per_state},
                {"pool", o.pool},
                {"refresh", o.refresh},
-               {"noise_curriculum", {0.0, 0.1, 0.2, 0.4}}}};
+               {"noise_curriculum", {0.0, 0.1, 0.2, 0.4}}},
+          // What the evaluations chose for Light-Dark (docs/lightdark-learned.md, "Backups"
+          // and "Proposals"); a new bundle carries it like the shipped lightdark/v3.
+          Json{{"planner", {{"max_backup", 0.75}}}, {"filter", {{"min_proposals", 3}}}}};
 }
 
 class LightDarkTask final : public TrainingTask {

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/agent/agent.h"
-#include "core/agent/tuned_options.h"
 #include "core/domain/floor_positioning.h"
 
 namespace vts::training {
@@ -28,7 +27,8 @@ Episode RunEpisode(const std::shared_ptr<const domain::Domain>& domain,
                    const std::shared_ptr<const models::ObservationModel>& model,
                    const QuickEvalOptions& o, int index) {
   Episode ep;
-  agent::AgentOptions options = agent::TunedAgentOptions(domain->spec().name);
+  // The paper's options: a Floor bundle carries no agent_defaults (core/agent/tuned_options.h).
+  agent::AgentOptions options;
   options.filter.likelihood_rule = o.rule;
   options.planner.likelihood_rule = o.rule;
   options.planner.max_queries = o.max_queries;

@@ -203,12 +203,13 @@ absl::Status WriteBundleAt(const fs::path& dir, const TrainLoopOptions& loop,
   training["code_version"] = VTS_GIT_VERSION;
   training["torch_version"] = TorchVersion();
   training["blas"] = TorchBlasInfo();
-  const Json manifest{{"format_version", 1},
-                      {"domain", setup.domain},
-                      {"name", absl::StrCat(setup.domain, "/", dir.filename().string())},
-                      {"architecture", setup.architecture},
-                      {"normalization", task.normalization()},
-                      {"training", training}};
+  Json manifest{{"format_version", 1},
+                {"domain", setup.domain},
+                {"name", absl::StrCat(setup.domain, "/", dir.filename().string())},
+                {"architecture", setup.architecture},
+                {"normalization", task.normalization()},
+                {"training", training}};
+  if (!setup.agent_defaults.is_null()) manifest[models::kAgentDefaultsKey] = setup.agent_defaults;
   return models::WriteBundle(dir.string(), manifest, task.ExportTensors());
 }
 

@@ -75,6 +75,9 @@ struct TrainingSetup {
   // Every option that shapes the trajectory except the seed and the architecture (which the
   // loop adds); written to the manifest's "training" and compared on resume.
   nlohmann::json options;
+  // The manifest's "agent_defaults" (core/agent/tuned_options.h): the planner and filter values
+  // the domain's models are served with; null writes none.
+  nlohmann::json agent_defaults;
 };
 
 struct LossSummary {

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/agent/tuned_options.h"
 #include "server/model_registry.h"
 #include "server/session_ops.h"
 #include "server/session_snapshot.h"
@@ -37,7 +36,7 @@ inline SessionAgentFactory TestAgentFactory(const std::string& models_dir = "") 
     absl::StatusOr<const ModelEntry*> entry = TestRegistry(models_dir).Find(model);
     if (!entry.ok()) return absl::UnavailableError("no such model in the test registry");
     absl::StatusOr<agent::AgentOptions> options =
-        wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name));
+        wire::ApplySettings(settings, filter, (*entry)->defaults);
     if (!options.ok()) return options.status();
     return MakeSessionAgent(**entry, task, *options, 0);
   };

@@ -1,32 +1,98 @@
 // File: tuned_options_test.cc
-// Each domain's tuned configuration differs from the paper's only where an evaluation chose so.
+// A bundle's agent_defaults overlay the paper's options key by key; the shipped bundles carry the
+// values their evaluations chose; anything else in the section fails naming the bundle and key.
 #include "core/agent/tuned_options.h"
 
+#include <fstream>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "core/models/model_loader.h"
+#include "tests/testing/status_matchers.h"
 
 namespace vts::agent {
 namespace {
 
-TEST(TunedAgentOptionsTest, LightDarkBlendsBackupsAndKeepsProposing) {
-  const AgentOptions tuned = TunedAgentOptions("lightdark");
-  EXPECT_EQ(tuned.planner.max_backup, 0.75);
-  EXPECT_EQ(tuned.filter.min_proposals, 3);
-  EXPECT_TRUE(tuned.Validate().ok());
-  // Everything else is the paper's.
-  const AgentOptions paper;
-  EXPECT_EQ(tuned.planner.max_queries, paper.planner.max_queries);
-  EXPECT_EQ(tuned.planner.exploration, paper.planner.exploration);
-  EXPECT_EQ(tuned.filter.num_particles, paper.filter.num_particles);
-  EXPECT_EQ(tuned.filter.proposal_fraction, paper.filter.proposal_fraction);
-  EXPECT_EQ(tuned.filter.proposal_decay, paper.filter.proposal_decay);
+using ::testing::HasSubstr;
+using testing::StatusIs;
+using Json = nlohmann::json;
+
+Json ShippedDefaults(const std::string& bundle) {
+  std::ifstream in(std::string(VTS_SOURCE_DIR) + "/models/" + bundle + "/manifest.json");
+  const Json manifest = Json::parse(in);
+  return manifest.contains(models::kAgentDefaultsKey) ? manifest[models::kAgentDefaultsKey] : Json();
 }
 
-TEST(TunedAgentOptionsTest, FloorAndUnknownDomainsKeepTheSpecsMeanBackup) {
-  EXPECT_EQ(TunedAgentOptions("floor").planner.max_backup, 0.0);
-  EXPECT_EQ(TunedAgentOptions("floor").filter.min_proposals, 0);
-  EXPECT_EQ(TunedAgentOptions("no-such-domain").planner.max_backup, 0.0);
-  EXPECT_EQ(TunedAgentOptions("floor").planner.max_queries, 100);
-  EXPECT_EQ(TunedAgentOptions("floor").planner.exploration, 10.0);
+TEST(TunedAgentOptionsTest, ShippedLightDarkBlendsBackupsAndKeepsProposing) {
+  absl::StatusOr<AgentOptions> tuned = TunedAgentOptions(ShippedDefaults("lightdark/v3"), "v3");
+  ASSERT_TRUE(tuned.ok()) << tuned.status();
+  EXPECT_EQ(tuned->planner.max_backup, 0.75);
+  EXPECT_EQ(tuned->filter.min_proposals, 3);
+  // Everything else is the paper's.
+  const AgentOptions paper;
+  EXPECT_EQ(tuned->planner.max_queries, paper.planner.max_queries);
+  EXPECT_EQ(tuned->planner.exploration, paper.planner.exploration);
+  EXPECT_EQ(tuned->filter.num_particles, paper.filter.num_particles);
+  EXPECT_EQ(tuned->filter.proposal_fraction, paper.filter.proposal_fraction);
+  EXPECT_EQ(tuned->filter.proposal_decay, paper.filter.proposal_decay);
+}
+
+TEST(TunedAgentOptionsTest, ShippedFloorAndOraclesKeepTheSpecsMeanBackup) {
+  for (const Json& defaults : {ShippedDefaults("floor/v1"), Json()}) {
+    absl::StatusOr<AgentOptions> tuned = TunedAgentOptions(defaults, "floor");
+    ASSERT_TRUE(tuned.ok()) << tuned.status();
+    EXPECT_EQ(tuned->planner.max_backup, 0.0);
+    EXPECT_EQ(tuned->filter.min_proposals, 0);
+    EXPECT_EQ(tuned->planner.max_queries, 100);
+    EXPECT_EQ(tuned->planner.exploration, 10.0);
+  }
+}
+
+TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
+  const Json defaults = {
+      {"planner",
+       {{"max_queries", 7}, {"exploration", 2.5}, {"action_widening_k", 2.0},
+        {"action_widening_alpha", 0.5}, {"observation_widening_k", 3.0},
+        {"observation_widening_alpha", 0.125}, {"particles_per_node", 50}, {"max_depth", 4},
+        {"max_backup", 0.5}}},
+      {"filter",
+       {{"num_particles", 60}, {"resample_every", 2}, {"proposal_fraction", 0.25},
+        {"proposal_decay", 0.5}, {"min_proposals", 1}}}};
+  absl::StatusOr<AgentOptions> o = TunedAgentOptions(defaults, "b");
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->planner.max_queries, 7);
+  EXPECT_EQ(o->planner.exploration, 2.5);
+  EXPECT_EQ(o->planner.action_widening_k, 2.0);
+  EXPECT_EQ(o->planner.action_widening_alpha, 0.5);
+  EXPECT_EQ(o->planner.observation_widening_k, 3.0);
+  EXPECT_EQ(o->planner.observation_widening_alpha, 0.125);
+  EXPECT_EQ(o->planner.particles_per_node, 50);
+  EXPECT_EQ(o->planner.max_depth, 4);
+  EXPECT_EQ(o->planner.max_backup, 0.5);
+  EXPECT_EQ(o->filter.num_particles, 60);
+  EXPECT_EQ(o->filter.resample_every, 2);
+  EXPECT_EQ(o->filter.proposal_fraction, 0.25);
+  EXPECT_EQ(o->filter.proposal_decay, 0.5);
+  EXPECT_EQ(o->filter.min_proposals, 1);
+}
+
+TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
+  const auto refused = [](const Json& defaults, const std::string& fragment) {
+    EXPECT_THAT(TunedAgentOptions(defaults, "models/x/v9"),
+                StatusIs(absl::StatusCode::kInvalidArgument,
+                         ::testing::AllOf(HasSubstr("models/x/v9: agent_defaults"),
+                                          HasSubstr(fragment))))
+        << defaults.dump();
+  };
+  refused(Json::array(), "is not an object");
+  refused({{"planer", Json::object()}}, "agent_defaults.planer is not a section");
+  refused({{"planner", 3}}, "agent_defaults.planner is not an object");
+  refused({{"planner", {{"max_bakup", 0.5}}}}, "planner.max_bakup is not an option");
+  refused({{"planner", {{"max_backup", "0.75"}}}}, "planner.max_backup is \"0.75\"");
+  refused({{"filter", {{"min_proposals", 2.5}}}}, "filter.min_proposals is 2.5");
+  refused({{"planner", {{"max_backup", 1.5}}}}, "max_backup is 1.5");
+  refused({{"planner", {{"max_queries", 0}}}}, "max_queries is 0");
 }
 
 }  // namespace

@@ -159,13 +159,15 @@ TEST(LightDarkModelTest, SaveLoadRoundTripIsBitIdentical) {
 // do so about as fast as the paper (18 steps; v3 averages 16.3 over 500 episodes, v1 took 35).
 TEST(LightDarkModelTest, ShippedBundleSucceeds) {
   const std::string dir = std::string(VTS_SOURCE_DIR) + "/models/lightdark/v3";
-  auto model = LoadObservationModel(dir, "lightdark");
+  auto model = LoadModel(dir, "lightdark");
   ASSERT_TRUE(model.ok()) << model.status();
+  auto tuned = agent::TunedAgentOptions(model->agent_defaults, dir);
+  ASSERT_TRUE(tuned.ok()) << tuned.status();
   auto domain = std::make_shared<const domain::LightDark>();
   constexpr int kEpisodes = 8;
   int successes = 0, success_steps = 0;
   for (int e = 0; e < kEpisodes; ++e) {
-    auto agent = agent::Agent::Create(domain, *model, agent::TunedAgentOptions("lightdark"));
+    auto agent = agent::Agent::Create(domain, model->model, *tuned);
     ASSERT_TRUE(agent.ok()) << agent.status();
     eval::LocalController controller(std::move(*agent));
     auto r = eval::RunEpisode(*domain, controller, 1, e);
