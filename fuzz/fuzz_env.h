@@ -15,7 +15,6 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
-#include "core/agent/tuned_options.h"
 #include "core/util/status_macros.h"
 #include "server/model_registry.h"
 #include "server/session_ops.h"
@@ -53,7 +52,7 @@ inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
   absl::StatusOr<const server::ModelEntry*> entry = Registry().Find(model);
   if (!entry.ok()) return absl::UnavailableError("this process does not host the model");
   absl::StatusOr<agent::AgentOptions> options =
-      wire::ApplySettings(settings, filter, agent::TunedAgentOptions((*entry)->domain_name));
+      wire::ApplySettings(settings, filter, (*entry)->defaults);
   if (!options.ok()) return options.status();
   return server::MakeSessionAgent(**entry, task, *options, seed);
 }

@@ -32,8 +32,8 @@ void CheckName(absl::string_view field, const std::string& value) {
   }
 }
 
-void CheckPlannerSettings(const v1::PlannerSettings& settings, const std::string& domain) {
-  const planner::PlannerOptions base = agent::TunedAgentOptions(domain).planner;
+void CheckPlannerSettings(const v1::PlannerSettings& settings,
+                          const planner::PlannerOptions& base) {
   absl::StatusOr<planner::PlannerOptions> options = wire::ApplyPlannerSettings(settings, base);
   CheckInvalid(options.status(), "ApplyPlannerSettings");
   if (!options.ok()) return;
@@ -67,9 +67,9 @@ void CheckReset(const v1::ResetRequest& req) {
   }
   for (const auto& [name, entry] : Registry().entries()) {
     absl::StatusOr<agent::AgentOptions> options = wire::ApplySettings(
-        req.settings(), req.filter(), agent::TunedAgentOptions(entry.domain_name));
+        req.settings(), req.filter(), entry.defaults);
     CheckInvalid(options.status(), "ApplySettings");
-    CheckPlannerSettings(req.settings(), entry.domain_name);
+    CheckPlannerSettings(req.settings(), entry.defaults.planner);
     if (options.ok()) {
       v1::FilterSettings written;
       wire::FilterSettingsToProto(options->filter, &written);
@@ -147,7 +147,9 @@ void CheckObserveRequest(const Request& req) {
 
 void CheckPlanSettings(const v1::PlannerSettings& settings) {
   if (!wire::HasSettings(settings)) return;
-  for (const char* domain : {"floor", "lightdark"}) CheckPlannerSettings(settings, domain);
+  for (const auto& [name, entry] : Registry().entries()) {
+    CheckPlannerSettings(settings, entry.defaults.planner);
+  }
 }
 
 template <typename Message>
