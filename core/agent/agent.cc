@@ -64,6 +64,12 @@ absl::Status Agent::Observe(std::optional<int> executed_action, const Observatio
     }
   }
   VTS_ASSIGN_OR_RETURN(Features features, model_->Encode(observation));
+  // Finite values far outside the domain's range can overflow a learned encoder; such features
+  // would poison every weight and could not be stored (Restore refuses them).
+  if (!features.allFinite()) {
+    return absl::InvalidArgumentError(
+        "observation: its values encode to non-finite features (far outside the domain's range)");
+  }
   bool plausible = true;
   if (executed_action.has_value()) {
     filter_.ResampleIfDue(*last_features_, rng_, belief_);

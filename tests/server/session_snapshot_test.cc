@@ -92,6 +92,18 @@ TEST(SessionSnapshotTest, ASessionPastTheStepLimitRoundTrips) {
   EXPECT_EQ(restored->agent->belief().step, limit + 1);
 }
 
+// Found by fuzz_session: finite but huge values overflowed floor/v1's encoder, the session kept
+// infinite features and could no longer be restored.
+TEST(SessionSnapshotTest, AnObservationThatEncodesToNonFiniteFeaturesIsRefused) {
+  Session session = NewTestSession("floor/v1", 2, kModels);
+  ASSERT_NE(session.agent, nullptr);
+  const std::string before = SerializeSession(session);
+  const absl::Status st =
+      session.agent->Observe(std::nullopt, Observation::FromValues({3e38f, 3e38f, -3e38f, 3e38f}));
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_EQ(SerializeSession(session), before);
+}
+
 TEST(SessionSnapshotTest, EveryTruncationIsDataLoss) {
   Session session = NewTestSession("floor/oracle", 2);
   ASSERT_TRUE(session.agent->Observe(std::nullopt, Observation::FromValues(testing::kObservation)).ok());
