@@ -3,6 +3,7 @@
 add_library(vts_core
   agent/agent.cc
   util/progress_bar.cc
+  util/thread_team.cc
   belief/particle_belief.cc
   belief/particle_filter.cc
   domain/domain_factory.cc
@@ -16,7 +17,7 @@ add_library(vts_core
 )
 target_include_directories(vts_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vts_core
-  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings Threads::Threads
   PRIVATE vts_warnings)
 
 # vts_eval: the evaluation harness (episodes, reports, pictures), shared by vts-eval and vts-client.

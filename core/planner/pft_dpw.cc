@@ -1,12 +1,14 @@
 #include "core/planner/pft_dpw.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "core/belief/particle_belief.h"
+#include "core/models/timed_observation_model.h"
 #include "core/planner/child_selection.h"
 
 namespace vts::planner {
@@ -30,8 +32,92 @@ absl::StatusOr<PlanResult> PftDpwPlanner::Plan(const ParticleSet& root, Rng& rng
   }
   if (options_.time_budget.count() > 0) stop.WithTimeBudget(options_.time_budget);
   const int64_t max_queries = std::min<int64_t>(stop.max_queries(), options_.max_queries);
+  const int threads = std::max(1, options_.threads);
+  if (static_cast<int>(ws.trees.size()) < threads) ws.trees.resize(threads);
 
+  PlanResult result;
+  // Root actions in the order ties are broken: the serial tree's child list (newest first), or
+  // by action index for merged trees.
+  std::vector<RootActionStats>& candidates = result.root_actions;
+  if (threads == 1) {
+    TreeWorkspace& tree_ws = ws.trees[0];
+    result.queries = Grow(root, rng, stop, max_queries, tree_ws);
+    const SearchTree& tree = tree_ws.tree;
+    for (int32_t a = tree.belief_first_action[0]; a != SearchTree::kNone;
+         a = tree.action_next_sibling[a]) {
+      candidates.push_back({tree.action_index[a], tree.action_q[a], tree.action_visits[a]});
+    }
+  } else {
+    if (ws.team == nullptr || ws.team->size() < threads) {
+      ws.team = std::make_unique<ThreadTeam>(threads);
+    }
+    for (int i = 1; i < threads; ++i) ws.trees[i].rng = rng.Fork();
+    ws.team->Run(threads, [&](int i) {
+      // Tree i gets max_queries / T simulations, the first max_queries % T trees one more.
+      const int64_t share = max_queries / threads + (i < max_queries % threads ? 1 : 0);
+      TreeWorkspace& tree_ws = ws.trees[i];
+      if (i == 0) {
+        tree_ws.queries = Grow(root, rng, stop, share, tree_ws);
+        return;
+      }
+      models::InferenceClock::Take();
+      tree_ws.queries = Grow(root, tree_ws.rng, stop, share, tree_ws);
+      tree_ws.inference = models::InferenceClock::Take();
+    });
+    // The caller's clock reports the inference of the whole decision, helpers' included.
+    for (int i = 1; i < threads; ++i) models::InferenceClock::Add(ws.trees[i].inference);
+    std::array<double, 32> weighted_q{};
+    std::array<int, 32> visits{};
+    uint32_t tried = 0;
+    for (int i = 0; i < threads; ++i) {
+      const SearchTree& tree = ws.trees[i].tree;
+      result.queries += ws.trees[i].queries;
+      for (int32_t a = tree.belief_first_action[0]; a != SearchTree::kNone;
+           a = tree.action_next_sibling[a]) {
+        const int action = tree.action_index[a];
+        tried |= 1u << action;
+        visits[action] += tree.action_visits[a];
+        weighted_q[action] += tree.action_visits[a] * tree.action_q[a];
+      }
+    }
+    for (int action = 0; action < domain_.spec().num_actions; ++action) {
+      if ((tried >> action & 1u) == 0) continue;
+      candidates.push_back(
+          {action, visits[action] > 0 ? weighted_q[action] / visits[action] : 0.0, visits[action]});
+    }
+  }
+  result.truncated = result.queries < max_queries;
+
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (const RootActionStats& a : candidates) {
+    if (a.visits > 0 && a.q > best_q) {
+      best_q = a.q;
+      result.action = a.action;
+    }
+  }
+  std::sort(result.root_actions.begin(), result.root_actions.end(),
+            [](const RootActionStats& x, const RootActionStats& y) { return x.action < y.action; });
+  if (best_q == -std::numeric_limits<double>::infinity()) {
+    result.fallback = true;
+    result.action = domain_.GreedyAction(root);
+  }
+  for (int i = 0; i < threads; ++i) {
+    const SearchTree& tree = ws.trees[i].tree;
+    result.belief_nodes += tree.num_beliefs();
+    result.action_nodes += tree.num_actions();
+    for (int b = 0; b < tree.num_beliefs(); ++b) {
+      result.max_depth = std::max(result.max_depth, static_cast<int>(tree.belief_depth[b]));
+    }
+  }
+  result.elapsed = std::chrono::duration_cast<std::chrono::microseconds>(
+      StopCondition::Clock::now() - start);
+  return result;
+}
+
+int64_t PftDpwPlanner::Grow(const ParticleSet& root, Rng& rng, const StopCondition& stop,
+                            int64_t max_queries, TreeWorkspace& ws) const {
   const int n = options_.particles_per_node;
+  const int dim = domain_.spec().state_dim;
   SearchTree& tree = ws.tree;
   tree.Clear(n, dim);
   // Beyond a few thousand nodes the tree grows on demand (time-budgeted searches).
@@ -45,40 +131,15 @@ absl::StatusOr<PlanResult> PftDpwPlanner::Plan(const ParticleSet& root, Rng& rng
     belief::SystematicResample(root.states, root.weights, rng, tree.Particles(root_id));
     ws.root_weights.setConstant(n, 1.0f / n);
   }
-
-  PlanResult result;
-  while (result.queries < max_queries && !stop.ShouldStop(result.queries)) {
+  int64_t queries = 0;
+  while (queries < max_queries && !stop.ShouldStop(queries)) {
     Simulate(root_id, options_.max_depth, rng, ws);
-    ++result.queries;
+    ++queries;
   }
-  result.truncated = result.queries < max_queries;
-
-  double best_q = -std::numeric_limits<double>::infinity();
-  for (int32_t a = tree.belief_first_action[root_id]; a != SearchTree::kNone;
-       a = tree.action_next_sibling[a]) {
-    result.root_actions.push_back({tree.action_index[a], tree.action_q[a], tree.action_visits[a]});
-    if (tree.action_visits[a] > 0 && tree.action_q[a] > best_q) {
-      best_q = tree.action_q[a];
-      result.action = tree.action_index[a];
-    }
-  }
-  std::sort(result.root_actions.begin(), result.root_actions.end(),
-            [](const RootActionStats& x, const RootActionStats& y) { return x.action < y.action; });
-  if (best_q == -std::numeric_limits<double>::infinity()) {
-    result.fallback = true;
-    result.action = domain_.GreedyAction(root);
-  }
-  result.belief_nodes = tree.num_beliefs();
-  result.action_nodes = tree.num_actions();
-  for (int b = 0; b < tree.num_beliefs(); ++b) {
-    result.max_depth = std::max(result.max_depth, static_cast<int>(tree.belief_depth[b]));
-  }
-  result.elapsed = std::chrono::duration_cast<std::chrono::microseconds>(
-      StopCondition::Clock::now() - start);
-  return result;
+  return queries;
 }
 
-int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, PlannerWorkspace& ws) const {
+int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, TreeWorkspace& ws) const {
   SearchTree& tree = ws.tree;
   const int num_actions = domain_.spec().num_actions;
   const int children = tree.belief_num_actions[b];
@@ -105,7 +166,7 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, PlannerWorkspace& ws) c
   return best;
 }
 
-double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace& ws) const {
+double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, TreeWorkspace& ws) const {
   SearchTree& tree = ws.tree;
   if (depth == 0 || tree.belief_terminal[b]) return 0.0;
   const int32_t a = SelectAction(b, rng, ws);
@@ -140,7 +201,7 @@ double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, PlannerWorkspace&
 }
 
 int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rng,
-                                    PlannerWorkspace& ws) const {
+                                    TreeWorkspace& ws) const {
   SearchTree& tree = ws.tree;
   const int n = options_.particles_per_node;
   const int action = tree.action_index[action_node];

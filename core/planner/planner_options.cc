@@ -42,6 +42,7 @@ absl::Status PlannerOptions::Validate() const {
   }
   if (max_depth < 1 || max_depth > kMaxDepth) return OutOfRange("max_depth", max_depth, 1, kMaxDepth);
   if (!Within(max_backup, 0.0, 1.0)) return OutOfRange("max_backup", max_backup, 0, 1);
+  if (threads < 1 || threads > kMaxThreads) return OutOfRange("threads", threads, 1, kMaxThreads);
   return absl::OkStatus();
 }
 

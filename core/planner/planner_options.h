@@ -26,11 +26,14 @@ struct PlannerOptions {
   // the value of approaching below waiting, so lightdark/v3's manifest sets 0.75 (TunedAgentOptions).
   double max_backup = 0.0;
   belief::LikelihoodRule likelihood_rule = belief::LikelihoodRule::kDensityRatio;
+  // Search threads for one decision (root-parallel trees, pft_dpw.h); the plan depends on it.
+  int threads = 1;
 
   // Upper limits accepted from untrusted callers.
   static constexpr int kMaxQueries = 100000;
   static constexpr int kMaxParticles = 10000;
   static constexpr int kMaxDepth = 100;
+  static constexpr int kMaxThreads = 8;
   static constexpr std::chrono::seconds kMaxTimeBudget{60};
 
   // INVALID_ARGUMENT naming the first field out of range.

@@ -256,5 +256,58 @@ TEST(PftDpwRulesTest, MaxBackupBlendsTheSampledReturnWithTheBestActionValue) {
   EXPECT_DOUBLE_EQ(Root(PlanFromZero(chain, options, 3), 0).q, 4.0);
 }
 
+// Root-parallel search merges the trees' root statistics: visits add up and Q is the
+// visit-weighted mean, i.e. the mean of every simulation's return through that action. Arm 0 ends
+// at once with 0; arm 1 leads to a state worth 10 as a leaf, from which both actions end with +4.
+// With c = 0 each tree tries both arms once and then always arm 1, whose returns are 10 (the
+// leaf), then 4 per revisit. 7 queries on 2 threads: tree 0 runs 4 (arm 1: 10, 4, 4 → Q 6),
+// tree 1 runs 3 (arm 1: 10, 4 → Q 7); merged, arm 1 has 5 visits and Q (3·6 + 2·7)/5 = 6.4, arm 0
+// 2 visits and Q 0. One tree of 7 would give arm 1 Q (10 + 5·4)/6 = 5.
+TEST(PftDpwRulesTest, ParallelTreesMergeVisitsAndVisitWeightedQAtTheRoot) {
+  const ScriptedDomain arms({{{1, 0.0f, true}, {2, 0.0f, false}},
+                             {{1}, {1}},
+                             {{3, 4.0f, true}, {3, 4.0f, true}},
+                             {{3}, {3}}},
+                            {0, 0, 10, 0});
+  PlannerOptions options = ScriptOptions();
+  options.exploration = 0.0;
+  EXPECT_DOUBLE_EQ(Root(PlanFromZero(arms, options, 7), 1).q, 5.0);
+  options.threads = 2;
+  for (uint64_t seed : {1, 2, 3}) {
+    const PlanResult r = PlanFromZero(arms, options, 7, seed);
+    EXPECT_EQ(r.queries, 7);
+    EXPECT_EQ(Root(r, 0).visits, 2);
+    EXPECT_DOUBLE_EQ(Root(r, 0).q, 0.0);
+    EXPECT_EQ(Root(r, 1).visits, 5);
+    EXPECT_DOUBLE_EQ(Root(r, 1).q, 6.4);
+    EXPECT_EQ(r.action, 1);
+    // Tree 0: the root, two arm children and two below arm 1; tree 1: one fewer below arm 1.
+    EXPECT_EQ(r.belief_nodes, 5 + 4);
+    EXPECT_EQ(r.action_nodes, 4 + 3);
+    EXPECT_EQ(r.max_depth, 2);
+  }
+}
+
+// The merged choice is the highest merged Q, not the most visited action. Arm 0 returns 10 (its
+// leaf) and then 1 per revisit, arm 1 a sure 3. With c = 0 each tree of 6 simulations tries both,
+// then arm 0 while its Q (10, 5.5, 4, 3.25) beats 3, ending at 5 visits and Q 14/5 = 2.8.
+// Merged over 2 trees: arm 0 has 10 visits and Q 2.8, arm 1 2 visits and Q 3: arm 1 is chosen.
+TEST(PftDpwRulesTest, ParallelTreesChooseTheHighestMergedQ) {
+  const ScriptedDomain arms({{{2, 0.0f, false}, {1, 3.0f, true}},
+                             {{1}, {1}},
+                             {{3, 1.0f, true}, {3, 1.0f, true}},
+                             {{3}, {3}}},
+                            {0, 0, 10, 0});
+  PlannerOptions options = ScriptOptions();
+  options.exploration = 0.0;
+  options.threads = 2;
+  const PlanResult r = PlanFromZero(arms, options, 12);
+  EXPECT_EQ(Root(r, 0).visits, 10);
+  EXPECT_DOUBLE_EQ(Root(r, 0).q, 2.8);
+  EXPECT_EQ(Root(r, 1).visits, 2);
+  EXPECT_DOUBLE_EQ(Root(r, 1).q, 3.0);
+  EXPECT_EQ(r.action, 1);
+}
+
 }  // namespace
 }  // namespace vts::planner

@@ -220,6 +220,104 @@ TEST(PftDpwTest, MaxBackupValuesAMoveByItsBestContinuation) {
   EXPECT_LE(best.root_actions[0].q, 49.5 + 1e-9);
 }
 
+ParticleSet FloorRoot() {
+  domain::FloorPositioning floor;
+  Rng init(9);
+  ParticleSet root;
+  floor.SampleInitialStates(init, 100, root.states);
+  root.weights.setConstant(100, 0.01f);
+  return root;
+}
+
+void ExpectSamePlan(const PlanResult& a, const PlanResult& b) {
+  EXPECT_EQ(a.action, b.action);
+  EXPECT_EQ(a.queries, b.queries);
+  EXPECT_EQ(a.belief_nodes, b.belief_nodes);
+  EXPECT_EQ(a.max_depth, b.max_depth);
+  ASSERT_EQ(a.root_actions.size(), b.root_actions.size());
+  for (size_t i = 0; i < a.root_actions.size(); ++i) {
+    EXPECT_EQ(a.root_actions[i].action, b.root_actions[i].action);
+    EXPECT_EQ(a.root_actions[i].q, b.root_actions[i].q);
+    EXPECT_EQ(a.root_actions[i].visits, b.root_actions[i].visits);
+  }
+}
+
+// Same seed and thread count ⇒ the same plan, whichever workspace (fresh or warm, its team started
+// by a larger search or not) runs it; and the caller's Rng ends in the same state.
+TEST(PftDpwTest, ParallelSearchIsDeterministicForASeedAndThreadCount) {
+  domain::FloorPositioning floor;
+  models::FloorOracleModel oracle;
+  const ParticleSet root = FloorRoot();
+  for (int threads : {2, 3}) {
+    PlannerOptions options;
+    options.max_queries = 300;
+    options.threads = threads;
+    PftDpwPlanner planner(floor, oracle, options);
+    PlannerWorkspace fresh, warm;
+    PlannerOptions wider = options;
+    wider.threads = 4;
+    Rng warmup(5);
+    ASSERT_THAT(PftDpwPlanner(floor, oracle, wider).Plan(root, warmup, StopCondition(), warm),
+                IsOk());
+    Rng a(42), b(42);
+    auto r1 = planner.Plan(root, a, StopCondition(), fresh);
+    auto r2 = planner.Plan(root, b, StopCondition(), warm);
+    ASSERT_THAT(r1, IsOk());
+    ASSERT_THAT(r2, IsOk());
+    EXPECT_EQ(r1->queries, 300);
+    ExpectSamePlan(*r1, *r2);
+    EXPECT_EQ(a.state(), b.state());
+  }
+}
+
+// One thread is the serial search: a workspace that ran a 2-thread search before plans exactly as a
+// fresh one, and the Rng is used as it always was (these values were recorded before the search
+// could run in parallel).
+TEST(PftDpwTest, OneThreadIsTheSerialSearch) {
+  domain::FloorPositioning floor;
+  models::FloorOracleModel oracle;
+  const ParticleSet root = FloorRoot();
+  PlannerOptions two;
+  two.threads = 2;
+  PlannerWorkspace used;
+  Rng warmup(5);
+  ASSERT_THAT(PftDpwPlanner(floor, oracle, two).Plan(root, warmup, StopCondition(), used), IsOk());
+  PftDpwPlanner planner(floor, oracle, PlannerOptions{});
+  PlannerWorkspace fresh;
+  Rng a(42), b(42);
+  auto r1 = planner.Plan(root, a, StopCondition(), fresh);
+  auto r2 = planner.Plan(root, b, StopCondition(), used);
+  ASSERT_THAT(r1, IsOk());
+  ASSERT_THAT(r2, IsOk());
+  ExpectSamePlan(*r1, *r2);
+  EXPECT_EQ(a.state(), b.state());
+  EXPECT_EQ(r1->action, 7);
+  EXPECT_EQ(r1->belief_nodes, 101);
+  EXPECT_EQ(r1->root_actions[7].visits, 64);
+  EXPECT_EQ(r1->root_actions[7].q, 0x1.001553f1b6c7ap+6);
+  EXPECT_EQ(a.NextU64(), 4857944545513105667ull);
+}
+
+TEST(PftDpwTest, ParallelSearchDoesNotAllocatePerSimulation) {
+  domain::FloorPositioning floor;
+  models::FloorOracleModel oracle;
+  PlannerOptions options;
+  options.max_queries = 400;
+  options.threads = 2;
+  PftDpwPlanner planner(floor, oracle, options);
+  const ParticleSet root = FloorRoot();
+  PlannerWorkspace ws;
+  Rng rng(3);
+  ASSERT_THAT(planner.Plan(root, rng, StopCondition(), ws), IsOk());  // starts the team
+  auto count = [&](int64_t queries) {
+    const long before = g_allocations.load();
+    auto r = planner.Plan(root, rng, StopCondition::Queries(queries), ws);
+    EXPECT_THAT(r, IsOk());
+    return g_allocations.load() - before;
+  };
+  EXPECT_EQ(count(50), count(400));
+}
+
 TEST(PlannerOptionsTest, ValidateNamesTheField) {
   PlannerOptions o;
   EXPECT_THAT(o.Validate(), IsOk());
@@ -234,6 +332,11 @@ TEST(PlannerOptionsTest, ValidateNamesTheField) {
   o = PlannerOptions{};
   o.max_backup = 1.5;
   EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_backup")));
+  for (int threads : {0, PlannerOptions::kMaxThreads + 1}) {
+    o = PlannerOptions{};
+    o.threads = threads;
+    EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("threads")));
+  }
 }
 
 }  // namespace
