@@ -45,6 +45,9 @@ ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
 ABSL_FLAG(double, time_budget_ms, 0, "per-decision time budget in ms (0: queries only)");
 ABSL_FLAG(std::string, likelihood, "ratio", "likelihood rule: ratio, reference or probability");
 ABSL_FLAG(int, jobs, 1, "episodes run in parallel (plan times are per core only with 1)");
+ABSL_FLAG(int, threads, 1,
+          "search threads per decision (root-parallel trees, docs/parallel-search.md); decisions "
+          "depend on it, and --jobs x --threads should not exceed the cores");
 ABSL_FLAG(std::string, json, "", "write the JSON report here");
 ABSL_FLAG(std::string, render, "", "write PNG pictures of the first --render_episodes episodes here");
 ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
@@ -85,6 +88,7 @@ absl::Status Run() {
       absl::GetFlag(FLAGS_exploration).value_or(options.planner.exploration);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
+  options.planner.threads = absl::GetFlag(FLAGS_threads);
 
   const int episodes = absl::GetFlag(FLAGS_episodes);
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
@@ -159,6 +163,7 @@ absl::Status Run() {
                              {"exploration", options.planner.exploration},
                              {"min_proposals", options.filter.min_proposals},
                              {"jobs", jobs},
+                             {"threads", options.planner.threads},
                              {"runner", "vts-eval"}};
     return eval::WriteJson(json_path, eval::ToJson(summary, results, config));
   }

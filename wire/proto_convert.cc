@@ -177,7 +177,7 @@ bool HasSettings(const v1::PlannerSettings& s) {
   return s.has_queries() || s.has_time_budget_ms() || s.has_exploration() ||
          s.has_action_widening_k() || s.has_action_widening_alpha() ||
          s.has_observation_widening_k() || s.has_observation_widening_alpha() ||
-         s.has_particles_per_node() || s.has_max_depth() || s.has_max_backup();
+         s.has_particles_per_node() || s.has_max_depth() || s.has_max_backup() || s.has_threads();
 }
 
 absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSettings& s,
@@ -203,6 +203,13 @@ absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSe
   if (s.has_particles_per_node()) p.particles_per_node = s.particles_per_node();
   if (s.has_max_depth()) p.max_depth = s.max_depth();
   if (s.has_max_backup()) p.max_backup = s.max_backup();
+  if (s.has_threads()) {
+    if (s.threads() < 1 || s.threads() > planner::PlannerOptions::kMaxThreads) {
+      return Invalid(field + ".threads", absl::StrCat("is ", s.threads(), "; must be in [1, ",
+                                                     planner::PlannerOptions::kMaxThreads, "]"));
+    }
+    p.threads = s.threads();
+  }
   if (absl::Status st = p.Validate(); !st.ok()) return Invalid(field, std::string(st.message()));
   return p;
 }
@@ -244,6 +251,7 @@ void SettingsToProto(const planner::PlannerOptions& p, v1::PlannerSettings* s) {
   s->set_particles_per_node(p.particles_per_node);
   s->set_max_depth(p.max_depth);
   s->set_max_backup(p.max_backup);
+  s->set_threads(p.threads);
 }
 
 void FilterSettingsToProto(const belief::FilterOptions& f, v1::FilterSettings* s) {

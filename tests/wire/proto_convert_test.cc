@@ -177,6 +177,16 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   s.set_action_widening_alpha(2);
   EXPECT_THAT(ApplySettings(s, {}, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action_widening_alpha")));
+  for (int threads : {0, -1, planner::PlannerOptions::kMaxThreads + 1}) {
+    s.Clear();
+    s.set_threads(threads);
+    EXPECT_THAT(ApplyPlannerSettings(s, {}),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("settings.threads")));
+  }
+  s.Clear();
+  s.set_threads(2);
+  EXPECT_TRUE(HasSettings(s));
+  EXPECT_EQ(ApplyPlannerSettings(s, {})->threads, 2);
 }
 
 TEST(ProtoConvertTest, SettingsRoundTrip) {
@@ -191,6 +201,7 @@ TEST(ProtoConvertTest, SettingsRoundTrip) {
   options.planner.particles_per_node = 40;
   options.planner.max_depth = 7;
   options.planner.max_backup = 0.25;
+  options.planner.threads = 3;
   options.filter.num_particles = 200;
   options.filter.min_proposals = 3;
   v1::PlannerSettings proto;
@@ -210,6 +221,7 @@ TEST(ProtoConvertTest, SettingsRoundTrip) {
   EXPECT_EQ(back->planner.particles_per_node, 40);
   EXPECT_EQ(back->planner.max_depth, 7);
   EXPECT_EQ(back->planner.max_backup, 0.25);
+  EXPECT_EQ(back->planner.threads, 3);
   EXPECT_EQ(back->filter.num_particles, 200);
   EXPECT_EQ(back->filter.min_proposals, 3);
 }
