@@ -44,6 +44,9 @@ ABSL_FLAG(int, max_sessions_per_tenant, 0,
           "(0: none; needs --auth_tokens_file)");
 ABSL_FLAG(double, idle_timeout_s, 600, "sessions idle this long expire");
 ABSL_FLAG(int, workers, 2, "planning worker threads");
+ABSL_FLAG(int, search_threads, 1,
+          "search threads per decision (root-parallel trees): the sessions' default and the most "
+          "they may ask for; keep --workers x --search_threads at most the cores");
 ABSL_FLAG(int, queue_capacity, 64, "queued requests beyond which calls get RESOURCE_EXHAUSTED");
 ABSL_FLAG(double, lame_duck_s, 0,
           "on SIGTERM, time the server keeps serving after health turns NOT_SERVING and before it "
@@ -136,6 +139,7 @@ absl::Status Run() {
   options.max_sessions_per_tenant = absl::GetFlag(FLAGS_max_sessions_per_tenant);
   options.idle_timeout = FlagMs(absl::GetFlag(FLAGS_idle_timeout_s));
   options.workers = absl::GetFlag(FLAGS_workers);
+  options.search_threads = absl::GetFlag(FLAGS_search_threads);
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.log_requests = absl::GetFlag(FLAGS_log_requests);
   std::unique_ptr<TokenTable> tokens;
@@ -156,6 +160,12 @@ absl::Status Run() {
   if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");
+  }
+  if (options.search_threads < 1 ||
+      options.search_threads > vts::planner::PlannerOptions::kMaxThreads) {
+    return absl::InvalidArgumentError(absl::StrCat("--search_threads is ", options.search_threads,
+                                                   "; must be in [1, ",
+                                                   vts::planner::PlannerOptions::kMaxThreads, "]"));
   }
   StoreFactory make_store;
   const std::string store_flag = absl::GetFlag(FLAGS_session_store);

@@ -106,10 +106,23 @@ absl::StatusOr<std::unique_ptr<agent::Agent>> PlanningService::MakeAgent(
     return absl::UnavailableError(
         absl::StrCat("this replica does not host model '", model, "'"));
   }
-  VTS_ASSIGN_OR_RETURN(
-      agent::AgentOptions options,
-      wire::ApplySettings(settings, filter, (*entry)->defaults));
+  VTS_ASSIGN_OR_RETURN(agent::AgentOptions options,
+                       wire::ApplySettings(settings, filter, BaseOptions(**entry)));
+  VTS_RETURN_IF_ERROR(CheckSearchThreads(options.planner));
   return MakeSessionAgent(**entry, task, options, seed);
+}
+
+agent::AgentOptions PlanningService::BaseOptions(const ModelEntry& entry) const {
+  agent::AgentOptions options = entry.defaults;
+  options.planner.threads = options_.search_threads;
+  return options;
+}
+
+absl::Status PlanningService::CheckSearchThreads(const planner::PlannerOptions& options) const {
+  if (options.threads <= options_.search_threads) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "settings.threads: is ", options.threads, "; this server plans with at most ",
+      options_.search_threads, " search threads per decision (--search_threads)"));
 }
 
 void PlanningService::Submit(
@@ -149,7 +162,9 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   if (st.ok()) st = (entry = registry_.Find(req->model())).status();
   if (st.ok()) call->set_model(req->model());
   if (st.ok()) {
-    st = wire::ApplySettings(req->settings(), req->filter(), (*entry)->defaults).status();
+    absl::StatusOr<agent::AgentOptions> options =
+        wire::ApplySettings(req->settings(), req->filter(), BaseOptions(**entry));
+    st = options.ok() ? CheckSearchThreads(options->planner) : options.status();
   }
   if (st.ok()) st = (task = wire::TaskFromProto(req->task(), "task")).status();
   const bool restart = !req->session_id().empty();
@@ -249,6 +264,7 @@ absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call
   if (settings != nullptr) {
     VTS_ASSIGN_OR_RETURN(setup,
                          PreparePlan(session, *settings, ctx->deadline(), call->cancelled()));
+    if (setup->override_options) VTS_RETURN_IF_ERROR(CheckSearchThreads(*setup->override_options));
   }
   VTS_RETURN_IF_ERROR(
       ObserveLocked(session, move, observation, metrics_, parts.observe()));
@@ -324,6 +340,7 @@ grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx
     call->set_model(lease->model);
     VTS_ASSIGN_OR_RETURN(PlanSetup setup,
                          PreparePlan(*lease, req->settings(), ctx->deadline(), call->cancelled()));
+    if (setup.override_options) VTS_RETURN_IF_ERROR(CheckSearchThreads(*setup.override_options));
     resp->mutable_diagnostics()->set_queue_ms(waited.count() / 1000.0);
     VTS_RETURN_IF_ERROR(PlanLocked(*lease, std::move(setup), ws, metrics_, resp));
     // A plan draws from the session's random state; later decisions depend on it.

@@ -31,6 +31,9 @@ struct ServiceOptions {
   int max_sessions_per_tenant = 0;
   std::chrono::milliseconds idle_timeout{std::chrono::minutes(10)};
   int workers = 2;
+  // Search threads per decision: what a session uses unless its settings say otherwise, and the
+  // most they may ask for (docs/service.md, "Workers and search threads").
+  int search_threads = 1;
   int queue_capacity = 64;
   bool log_requests = true;  // one structured line per request on stderr
   // Set: every RPC needs `authorization: Bearer <token>` (UNAUTHENTICATED otherwise); the caller
@@ -104,6 +107,10 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
                                                           const v1::FilterSettings& filter,
                                                           const domain::TaskOverrides& task,
                                                           uint64_t seed) const;
+  // The options a session starts from: the model's defaults, with the server's search threads.
+  agent::AgentOptions BaseOptions(const ModelEntry& entry) const;
+  // INVALID_ARGUMENT naming settings.threads when `options` ask for more than search_threads.
+  absl::Status CheckSearchThreads(const planner::PlannerOptions& options) const;
   // Where Observe and ObserveAndPlan write; functions because parsing a replayed response
   // replaces the sub-messages.
   struct ResponseParts {

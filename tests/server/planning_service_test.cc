@@ -186,6 +186,13 @@ TEST(PlanningServiceTest, BadInputsAreRejectedAndChangeNothing) {
   nan_budget.set_time_budget_ms(NAN);
   ExpectCode(Plan(stub, id, &plan, nan_budget), grpc::StatusCode::INVALID_ARGUMENT,
              "settings.time_budget_ms");
+  v1::PlannerSettings threads;
+  threads.set_threads(9);  // beyond PlannerOptions::kMaxThreads
+  ExpectCode(Plan(stub, id, &plan, threads), grpc::StatusCode::INVALID_ARGUMENT,
+             "settings.threads");
+  threads.set_threads(2);  // beyond this server's --search_threads 1
+  ExpectCode(Plan(stub, id, &plan, threads), grpc::StatusCode::INVALID_ARGUMENT,
+             "settings.threads: is 2; this server plans with at most 1");
   {  // ObserveAndPlan with bad settings must not apply its (valid) observation either.
     grpc::ClientContext ctx;
     v1::ObserveAndPlanRequest req;
@@ -218,6 +225,10 @@ TEST(PlanningServiceTest, ResetValidatesModelSettingsAndTask) {
   settings.set_max_depth(1000);
   Reset(stub, 1, &st, settings);
   ExpectCode(st, grpc::StatusCode::INVALID_ARGUMENT, "max_depth");
+  settings.Clear();
+  settings.set_threads(2);  // beyond this server's --search_threads 1
+  Reset(stub, 1, &st, settings);
+  ExpectCode(st, grpc::StatusCode::INVALID_ARGUMENT, "settings.threads");
   {
     grpc::ClientContext ctx;
     v1::ResetRequest req;
@@ -235,6 +246,36 @@ TEST(PlanningServiceTest, ResetValidatesModelSettingsAndTask) {
                "task.extra_traps[0]");
   }
   EXPECT_EQ(server.service().sessions().Count().value_or(-1), 0);
+}
+
+// --search_threads is the sessions' default and their cap. Two sessions of one seed on 2 threads
+// plan alike, and a session may still ask for 1.
+TEST(PlanningServiceTest, SearchThreadsDefaultToTheServersAndPlanDeterministically) {
+  ServiceOptions options = InProcessServer::DefaultOptions();
+  options.search_threads = 2;
+  InProcessServer server(options);
+  auto& stub = server.stub();
+  EXPECT_EQ(NewSession(stub, "floor/oracle").settings().threads(), 2);
+  v1::PlannerSettings one;
+  one.set_threads(1);
+  EXPECT_EQ(NewSession(stub, "floor/oracle", one).settings().threads(), 1);
+  const std::string id = Reset(stub, 5), twin = Reset(stub, 5);
+  v1::PlanResponse a, b;
+  for (const std::string& s : {id, twin}) {
+    ASSERT_TRUE(Observe(stub, s, std::nullopt, Vector(kObservation)).ok());
+  }
+  ASSERT_TRUE(Plan(stub, id, &a).ok());
+  ASSERT_TRUE(Plan(stub, twin, &b).ok());
+  EXPECT_EQ(a.action(), b.action());
+  EXPECT_EQ(a.diagnostics().queries(), 100);
+  ASSERT_EQ(a.diagnostics().root_actions_size(), b.diagnostics().root_actions_size());
+  for (int i = 0; i < a.diagnostics().root_actions_size(); ++i) {
+    EXPECT_EQ(a.diagnostics().root_actions(i).q(), b.diagnostics().root_actions(i).q());
+    EXPECT_EQ(a.diagnostics().root_actions(i).visits(), b.diagnostics().root_actions(i).visits());
+  }
+  v1::PlannerSettings three;
+  three.set_threads(3);
+  ExpectCode(Plan(stub, id, &a, three), grpc::StatusCode::INVALID_ARGUMENT, "settings.threads");
 }
 
 TEST(PlanningServiceTest, LaterObservationsNameTheirMoveOrSayTheyReobserve) {
