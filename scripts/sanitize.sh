@@ -2,7 +2,8 @@
 # Builds the suite with sanitizers into build-<kind>/ and runs it (not part of .ci/run: each build
 # takes about as long as the normal one, and the tests run 2-10x slower).
 #   scripts/sanitize.sh address   ASan + UBSan, every test
-#   scripts/sanitize.sh thread    TSan, the service tests (server, client, worker pool, sessions)
+#   scripts/sanitize.sh thread    TSan, the parallel search and the service tests (server, client,
+#                                 worker pool, sessions)
 # The LibTorch trainer is left out (Debian's LibTorch is not instrumented), and so are the
 # benchmarks. Our code is instrumented, the Debian libraries it links are not: TSan cannot see
 # gRPC's internal synchronization (absl::Mutex on futexes), so scripts/tsan.supp drops every
@@ -12,7 +13,7 @@ cd "$(dirname "$0")/.."
 kind=${1:-address}
 case "$kind" in
   address) flags=address,undefined; tests='.' ;;
-  thread) flags=thread; tests='PlanningService|ProtoConvert|PreparePlan|CheckStillWanted|UsablePlanTime|RemoteController|service_' ;;
+  thread) flags=thread; tests='PftDpw|ThreadTeam|PlanningService|ProtoConvert|PreparePlan|CheckStillWanted|UsablePlanTime|RemoteController|service_' ;;
   *) echo "usage: scripts/sanitize.sh address|thread" >&2; exit 2 ;;
 esac
 generator=()
