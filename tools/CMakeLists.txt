@@ -3,3 +3,6 @@ target_link_libraries(vts-eval PRIVATE vts_eval vts_models vts_warnings absl::fl
 add_executable(vts-localization vts_localization.cc)
 target_link_libraries(vts-localization PRIVATE vts_core vts_models vts_warnings absl::flags
                       absl::flags_parse)
+add_executable(vts-curves vts_curves.cc)
+target_link_libraries(vts-curves PRIVATE vts_warnings absl::flags absl::flags_parse absl::strings
+                      absl::str_format absl::status opencv_core opencv_imgproc opencv_imgcodecs)
