@@ -65,7 +65,8 @@ void DrawPanel(cv::Mat& image, cv::Point origin, const std::string& title,
   }
   if (!std::isfinite(x_lo) || x_lo <= 0) return;
   if (x_hi <= x_lo) x_hi = x_lo * 10;
-  const double pad = std::max(1e-9, 0.08 * (y_hi - y_lo));
+  // A flat series (every episode succeeded) still gets a readable axis around its value.
+  const double pad = std::max(0.08 * (y_hi - y_lo), 0.05 * std::max(1.0, std::abs(y_hi)));
   y_lo -= pad;
   y_hi += pad;
   const double lx_lo = std::log10(x_lo), lx_hi = std::log10(x_hi);
