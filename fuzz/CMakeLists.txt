@@ -26,6 +26,9 @@ if(NOT VTS_FUZZ)
     message(STATUS "clang++ or its libFuzzer runtime (libclang-rt-14-dev) missing: no fuzz tests")
     return()
   endif()
+  # A fixed -seed: every CI run walks the same mutation sequence (as far as its time allows), so
+  # a red run is a regression that reproduces, not a lucky new find; long runs (scripts/fuzz.sh
+  # TARGET SECONDS) draw their own seeds and explore.
   set(VTS_FUZZ_TEST_SECONDS 15 CACHE STRING "Seconds each ctest fuzz_TARGET run fuzzes")
   set(fuzz_env FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-build)
   add_test(NAME fuzz_build COMMAND ${CMAKE_COMMAND} -E env ${fuzz_env}
@@ -35,7 +38,7 @@ if(NOT VTS_FUZZ)
   foreach(name ${VTS_FUZZ_TARGETS})
     add_test(NAME fuzz_${name}
              COMMAND ${CMAKE_COMMAND} -E env ${fuzz_env} FUZZ_NO_BUILD=1
-                     ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${name} ${VTS_FUZZ_TEST_SECONDS}
+                     ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${name} ${VTS_FUZZ_TEST_SECONDS} -seed=1
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(fuzz_${name} PROPERTIES FIXTURES_REQUIRED vts_fuzz_build TIMEOUT 600)
   endforeach()
