@@ -263,7 +263,7 @@ def scenario_node(args, workdir):
 def scenario_drain(args, workdir):
     metrics_port = free_port()
     server = Server(args, workdir, "--metrics_address", f"127.0.0.1:{metrics_port}",
-                    "--drain_sessions_s", "30")
+                    "--drain_sessions_s", "60")
     text = urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=10).read()
     for name in [b"vts_sessions_active", b"vts_network_inference_seconds_count",
                  b"vts_tree_search_seconds_count", b"vts_queue_wait_seconds_count",
@@ -271,8 +271,11 @@ def scenario_drain(args, workdir):
         if name not in text:
             fail(f"metrics endpoint lacks {name.decode()}")
     load_json = os.path.join(workdir, "drain_load.json")
+    # Long enough to outlast the wait below, the SIGTERM and the refused client's start on a loaded
+    # machine (4 s was not: the load closed its sessions, the drain ended and the server was gone
+    # before the refused client connected).
     load = subprocess.Popen([args.loadgen_bin, "--server", server.address, "--concurrency", "2",
-                             "--warmup_s", "0", "--measure_s", "4", "--queries", "2000",
+                             "--warmup_s", "0", "--measure_s", "15", "--queries", "2000",
                              "--json", load_json],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # Wait until requests are in flight; on a loaded machine the first may take a while.
@@ -292,6 +295,8 @@ def scenario_drain(args, workdir):
         fail("metrics lack the live sessions by model")
     # SIGTERM while the load's two sessions are live: they keep being served (session grace),
     # a new session is refused, and the server exits soon after the load closes its sessions.
+    if load.poll() is not None:
+        fail("the load ended before the SIGTERM: nothing left to drain")
     server.proc.send_signal(signal.SIGTERM)
     signalled = time.monotonic()
     time.sleep(0.5)
@@ -311,8 +316,8 @@ def scenario_drain(args, workdir):
         fail(f"live sessions were not served during the drain: {report['codes']}")
     log = server.stop(expect_rc=0)
     waited = time.monotonic() - signalled
-    if waited > 20:
-        fail(f"the server took {waited:.1f} s to stop after its sessions closed (grace 30 s)")
+    if waited > 40:
+        fail(f"the server took {waited:.1f} s to stop after its sessions closed (grace 60 s)")
     print(f"stopped {waited:.1f} s after SIGTERM; the load's sessions were served throughout")
     records = log_records(log)  # every line one JSON object with a timestamp and a level
     events = {r.get("event") for r in records}

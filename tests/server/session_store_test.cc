@@ -162,10 +162,12 @@ TYPED_TEST(SessionStoreTest, ATenantAtItsCapDoesNotStopAnother) {
 }
 
 TYPED_TEST(SessionStoreTest, ExpiryFreesATenantsSlots) {
-  auto store = this->Make(/*cap=*/8, /*idle=*/milliseconds(50));
+  // The idle time is long enough that the session is surely still live at the first check, even
+  // on a loaded machine (50 ms was not: a CI run expired it before CheckRoom).
+  auto store = this->Make(/*cap=*/8, /*idle=*/milliseconds(1500));
   this->CreateSession(*store, "alice", /*tenant_cap=*/1);
   EXPECT_EQ(store->CheckRoom("alice", 1).code(), absl::StatusCode::kResourceExhausted);
-  std::this_thread::sleep_for(milliseconds(400));
+  std::this_thread::sleep_for(milliseconds(1900));
   store->ExpireIdle();
   EXPECT_TRUE(store->CheckRoom("alice", 1).ok());
   this->CreateSession(*store, "alice", 1);
