@@ -47,7 +47,8 @@ void CheckPlannerSettings(const v1::PlannerSettings& settings,
   v1::PlannerSettings rewritten;
   wire::SettingsToProto(*again, &rewritten);
   if (rewritten.SerializeAsString() != written.SerializeAsString()) {
-    Fail("planner settings change on a round trip");
+    Fail("planner settings change on a round trip: " + written.ShortDebugString() + " -> " +
+         rewritten.ShortDebugString());
   }
 }
 

@@ -191,7 +191,9 @@ absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSe
       return Invalid(field + ".time_budget_ms",
                      absl::StrCat("is ", ms, "; must be in [0, ", max_ms, "]"));
     }
-    p.time_budget = std::chrono::microseconds(static_cast<int64_t>(ms * 1000.0));
+    // Rounded, not truncated: 2.006 ms is 2005.99… µs, and what SettingsToProto writes back
+    // (a stored session's effective settings) must read as the same budget (found by fuzz_request).
+    p.time_budget = std::chrono::microseconds(std::llround(ms * 1000.0));
   }
   if (s.has_exploration()) p.exploration = s.exploration();
   if (s.has_action_widening_k()) p.action_widening_k = s.action_widening_k();

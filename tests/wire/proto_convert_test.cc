@@ -189,6 +189,19 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   EXPECT_EQ(ApplyPlannerSettings(s, {})->threads, 2);
 }
 
+TEST(ProtoConvertTest, TimeBudgetRoundsToTheNearestMicrosecondSoItReadsBackTheSame) {
+  v1::PlannerSettings s;
+  s.set_time_budget_ms(2.006);  // 2005.9999… µs as a double product
+  auto options = wire::ApplySettings(s, v1::FilterSettings(), agent::AgentOptions());
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->planner.time_budget, std::chrono::microseconds(2006));
+  v1::PlannerSettings written;
+  wire::SettingsToProto(options->planner, &written);
+  auto again = wire::ApplySettings(written, v1::FilterSettings(), agent::AgentOptions());
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_EQ(again->planner.time_budget, std::chrono::microseconds(2006));
+}
+
 TEST(ProtoConvertTest, SettingsRoundTrip) {
   agent::AgentOptions options;
   options.planner.max_queries = 321;
