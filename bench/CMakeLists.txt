@@ -1,9 +1,20 @@
+# bench/: the Google Benchmark binaries (speed is measured here, never asserted in tests).
 find_package(benchmark REQUIRED)
 
-add_executable(vts-bench-core core_bench.cc)
-target_link_libraries(vts-bench-core PRIVATE vts_core vts_warnings benchmark::benchmark benchmark::benchmark_main)
+# vts_add_bench(<name> <source> LIBS ...): one benchmark binary; VTS_SOURCE_DIR finds models/.
+function(vts_add_bench name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} vts_warnings benchmark::benchmark
+                        benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark_learned.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake OPTIONAL)
+vts_add_bench(vts-bench-core core_bench.cc LIBS vts_core)
+vts_add_bench(vts-bench-lightdark lightdark_bench.cc LIBS vts_core)
+vts_add_bench(vts-bench-learned learned_bench.cc LIBS vts_models vts_quick_eval)
+vts_add_bench(vts-bench-lightdark-learned lightdark_learned_bench.cc LIBS vts_models)
+if(TARGET vts_training)
+  vts_add_bench(vts-bench-train learned_train_bench.cc LIBS vts_training)
+  target_compile_options(vts-bench-train PRIVATE -Wno-pedantic)
+endif()
