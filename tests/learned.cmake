@@ -1,6 +1,7 @@
 # Tests of the learned observation models (included from tests/CMakeLists.txt).
 vts_add_test(core/models/mlp_test LIBS vts_models)
 vts_add_test(core/models/bundle_test LIBS vts_models)
+vts_add_test(core/models/model_repository_test LIBS vts_models)
 vts_add_test(core/models/mlp_floor_model_test LIBS vts_models vts_quick_eval)
 target_compile_definitions(core_models_mlp_floor_model_test PRIVATE
   VTS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,6 +14,7 @@ target_compile_definitions(server_planning_service_limits_test
 vts_add_test(wire/proto_convert_test LIBS vts_wire)
 vts_add_test(wire/status_convert_test LIBS vts_wire)
 vts_add_test(server/session_ops_test LIBS vts_server)
+vts_add_test(server/model_registry_test LIBS vts_server)
 vts_add_test(server/command_line_test LIBS vts_server)
 vts_add_test(server/log_test LIBS vts_server)
 vts_add_test(server/auth_test LIBS vts_server)
@@ -45,6 +46,8 @@ add_test(NAME service_config_precedence COMMAND ${VTS_HARNESS} config
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_bad_models_mount COMMAND ${VTS_HARNESS} bad_mount
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+add_test(NAME service_model_hot_reload COMMAND ${VTS_HARNESS} hot_reload
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
 add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
@@ -63,7 +66,7 @@ set(VTS_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplies the service tests' timeout
 math(EXPR vts_service_timeout "180 * ${VTS_TEST_TIMEOUT_SCALE}")
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
                      service_tls_and_mtls service_auth_tokens
-                     service_config_precedence service_bad_models_mount
+                     service_config_precedence service_bad_models_mount service_model_hot_reload
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client readme_service_lines
                      PROPERTIES TIMEOUT ${vts_service_timeout}
