@@ -23,19 +23,26 @@ __attribute__((target("avx2,fma"))) void TileAvx2(const float* a, int lda, const
     const __m256 b = _mm256_loadu_ps(bias + 8 * v);
     for (int r = 0; r < R; ++r) acc[r][v] = b;
   }
+  // Rows past `rows` repeat the last valid row, so the loads stay in bounds; never stored.
+  const float* row[R];
+  for (int r = 0; r < R; ++r) row[r] = a + static_cast<size_t>(std::min(r, rows - 1)) * lda;
   for (int i = 0; i < k; ++i) {
     __m256 w[V];
     for (int v = 0; v < V; ++v) w[v] = _mm256_loadu_ps(wt + static_cast<size_t>(i) * ldw + 8 * v);
     for (int r = 0; r < R; ++r) {
-      // Rows past `rows` repeat the last valid row, so the loads stay in bounds; never stored.
-      const __m256 x = _mm256_broadcast_ss(a + static_cast<size_t>(std::min(r, rows - 1)) * lda + i);
+      const __m256 x = _mm256_broadcast_ss(row[r] + i);
       for (int v = 0; v < V; ++v) acc[r][v] = _mm256_fmadd_ps(x, w[v], acc[r][v]);
     }
   }
   const __m256 zero = _mm256_setzero_ps();
   const __m256 slope = _mm256_set1_ps(kLeakySlope);
-  for (int r = 0; r < R && r < rows; ++r) {
+  // Fully unrolled with a test per store: a loop that stopped at `rows` would index acc at run
+  // time, and GCC then keeps acc in memory, storing every accumulator on every step of the k loop.
+#pragma GCC unroll 16
+  for (int r = 0; r < R; ++r) {
+#pragma GCC unroll 4
     for (int v = 0; v < V; ++v) {
+      if (r >= rows) continue;
       __m256 y = acc[r][v];
       if (act == Activation::kRelu) {
         y = _mm256_max_ps(y, zero);
@@ -96,6 +103,98 @@ __attribute__((target("avx2,fma"))) void DenseAvx2(const float* a, int lda, int 
   }
 }
 
+// The AVX-512 kernel: the same tiles 16 columns wide. Zen 5 and recent Intel cores execute 512-bit
+// FMAs at full width, which doubles the FP32 peak over AVX2 (bench/mlp_kernels_bench.cc measures
+// it). Each output still sees bias, then i = 0..k-1, so the results equal the AVX2 kernel's.
+// (GCC 12's _mm512_max_ps passes an _mm512_undefined_ps and then warns about it.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <int R, int V>
+__attribute__((target("avx512f,avx2,fma"))) void TileAvx512(const float* a, int lda,
+                                                            const float* wt, int ldw,
+                                                            const float* bias, float* c, int ldc,
+                                                            int k, int rows, Activation act) {
+  __m512 acc[R][V];
+  for (int v = 0; v < V; ++v) {
+    const __m512 b = _mm512_loadu_ps(bias + 16 * v);
+    for (int r = 0; r < R; ++r) acc[r][v] = b;
+  }
+  const float* row[R];
+  for (int r = 0; r < R; ++r) row[r] = a + static_cast<size_t>(std::min(r, rows - 1)) * lda;
+  for (int i = 0; i < k; ++i) {
+    __m512 w[V];
+    for (int v = 0; v < V; ++v) w[v] = _mm512_loadu_ps(wt + static_cast<size_t>(i) * ldw + 16 * v);
+    for (int r = 0; r < R; ++r) {
+      const __m512 x = _mm512_set1_ps(row[r][i]);
+      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_fmadd_ps(x, w[v], acc[r][v]);
+    }
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 slope = _mm512_set1_ps(kLeakySlope);
+#pragma GCC unroll 16
+  for (int r = 0; r < R; ++r) {
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) {
+      if (r >= rows) continue;  // see TileAvx2
+      __m512 y = acc[r][v];
+      if (act == Activation::kRelu) {
+        y = _mm512_max_ps(y, zero);
+      } else if (act == Activation::kLeakyRelu) {
+        y = _mm512_max_ps(y, _mm512_mul_ps(y, slope));
+      }
+      _mm512_storeu_ps(c + static_cast<size_t>(r) * ldc + 16 * v, y);
+    }
+  }
+}
+
+template <int R, int V>
+__attribute__((target("avx512f,avx2,fma"))) void PanelAvx512(const float* a, int lda, int n, int k,
+                                                             const float* wt, int ldw,
+                                                             const float* bias, float* c,
+                                                             Activation act) {
+  int r = 0;
+  for (; r + R <= n; r += R) {
+    TileAvx512<R, V>(a + static_cast<size_t>(r) * lda, lda, wt, ldw, bias,
+                     c + static_cast<size_t>(r) * ldw, ldw, k, R, act);
+  }
+  for (; r + 6 <= n; r += 6) {
+    TileAvx512<6, V>(a + static_cast<size_t>(r) * lda, lda, wt, ldw, bias,
+                     c + static_cast<size_t>(r) * ldw, ldw, k, 6, act);
+  }
+  a += static_cast<size_t>(r) * lda;
+  c += static_cast<size_t>(r) * ldw;
+  switch (n - r) {
+    case 0: return;
+    case 1: return TileAvx512<1, V>(a, lda, wt, ldw, bias, c, ldw, k, 1, act);
+    case 2: return TileAvx512<2, V>(a, lda, wt, ldw, bias, c, ldw, k, 2, act);
+    case 3: return TileAvx512<3, V>(a, lda, wt, ldw, bias, c, ldw, k, 3, act);
+    case 4: return TileAvx512<4, V>(a, lda, wt, ldw, bias, c, ldw, k, 4, act);
+    default: return TileAvx512<5, V>(a, lda, wt, ldw, bias, c, ldw, k, 5, act);
+  }
+}
+
+__attribute__((target("avx512f,avx2,fma"))) void DenseAvx512(const float* a, int lda, int n, int k,
+                                                             const float* wt, int ldw,
+                                                             const float* bias, float* c,
+                                                             Activation act) {
+  int col = 0;
+  for (; ldw - col >= 16;) {
+    if (n == 1 && ldw - col >= 64) {
+      PanelAvx512<1, 4>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
+      col += 64;
+    } else if (ldw - col >= 32) {
+      PanelAvx512<8, 2>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
+      col += 32;
+    } else {
+      PanelAvx512<8, 1>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
+      col += 16;
+    }
+  }
+  // Widths are padded to 8, not 16: the last 8 columns take the AVX2 tile (same sums).
+  if (col < ldw) PanelAvx2<1>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
+}
+#pragma GCC diagnostic pop
+
 // Portable fallback with the same summation order per output (bias, then i = 0..k-1), though FMA
 // rounding makes it differ from the AVX2 path in the last bits.
 void DensePortable(const float* a, int lda, int n, int k, const float* wt, int ldw,
@@ -115,16 +214,23 @@ void DensePortable(const float* a, int lda, int n, int k, const float* wt, int l
   }
 }
 
-bool DetectAvx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-}
-
 }  // namespace
 
-bool Mlp::UsesAvx2() {
-  static const bool avx2 = DetectAvx2();
-  return avx2;
+bool Mlp::Supports(MlpIsa isa) {
+  __builtin_cpu_init();
+  switch (isa) {
+    case MlpIsa::kPortable: return true;
+    case MlpIsa::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case MlpIsa::kAvx512: return Supports(MlpIsa::kAvx2) && __builtin_cpu_supports("avx512f");
+  }
+  return false;
+}
+
+MlpIsa Mlp::BestIsa() {
+  static const MlpIsa best = Supports(MlpIsa::kAvx512) ? MlpIsa::kAvx512
+                             : Supports(MlpIsa::kAvx2) ? MlpIsa::kAvx2
+                                                       : MlpIsa::kPortable;
+  return best;
 }
 
 absl::Status Mlp::AddLayer(const std::vector<float>& weight, const std::vector<float>& bias,
@@ -179,13 +285,11 @@ const float* Mlp::Forward(const float* input, int input_stride, int n, MlpScratc
   float* dst = scratch.a.data();
   for (const Layer& layer : layers_) {
     if (n > 0) {
-      if (UsesAvx2()) {
-        DenseAvx2(src, src_stride, n, layer.in, layer.wt.data(), layer.out_padded,
-                  layer.bias.data(), dst, layer.activation);
-      } else {
-        DensePortable(src, src_stride, n, layer.in, layer.wt.data(), layer.out_padded,
-                      layer.bias.data(), dst, layer.activation);
-      }
+      const auto dense = isa_ == MlpIsa::kAvx512 ? DenseAvx512
+                         : isa_ == MlpIsa::kAvx2 ? DenseAvx2
+                                                 : DensePortable;
+      dense(src, src_stride, n, layer.in, layer.wt.data(), layer.out_padded, layer.bias.data(), dst,
+            layer.activation);
     }
     src = dst;
     src_stride = layer.out_padded;

@@ -1,10 +1,11 @@
 // File: mlp.h
 // Mlp: torch-free inference for the small fully connected networks of the learned observation
 // models. Weights are exported from training in torch's [out, in] layout and stored transposed and
-// zero-padded to a multiple of 8 outputs, so that an AVX2/FMA kernel (picked at run time; a portable
-// loop otherwise) can compute a whole batch of rows with bias and activation fused. Activations are
-// row-major (one sample per row), like StateMatrix. An Mlp is immutable after construction and thread
-// safe; each call brings its own MlpScratch, so steady-state calls do not allocate.
+// zero-padded to a multiple of 8 outputs, so that an AVX-512 or AVX2/FMA kernel (the best this CPU
+// has, picked at run time; a portable loop otherwise) can compute a whole batch of rows with bias
+// and activation fused. Activations are row-major (one sample per row), like StateMatrix. An Mlp is
+// immutable after construction and thread safe; each call brings its own MlpScratch, so
+// steady-state calls do not allocate.
 #pragma once
 
 #include <string>
@@ -16,6 +17,11 @@
 namespace vts::models {
 
 enum class Activation { kNone, kRelu, kLeakyRelu };  // LeakyReLU slope 0.2 (the CVAE's)
+
+// The kernels Forward can run. Both SIMD kernels sum every output in the same order with FMAs
+// (bias, then inputs 0..in-1), so kAvx512 and kAvx2 agree to the bit and a plan does not depend on
+// which one the machine has; kPortable (no FMA) rounds differently.
+enum class MlpIsa { kPortable, kAvx2, kAvx512 };
 
 // Ping-pong activation buffers of one forward pass; grows once, then reused.
 struct MlpScratch {
@@ -29,7 +35,13 @@ float* FillEmbeddingWithNoise(const float* e, int e_dim, int noise_dim, int n, R
 
 class Mlp {
  public:
-  Mlp() = default;
+  // Runs on `isa`, which must be supported by this CPU (BestIsa() is; benchmarks and tests pick
+  // others).
+  explicit Mlp(MlpIsa isa = BestIsa()) : isa_(isa) {}
+
+  // The fastest kernel this CPU runs: kAvx512 with AVX-512F, kAvx2 with AVX2 and FMA.
+  static MlpIsa BestIsa();
+  static bool Supports(MlpIsa isa);
 
   // Appends a layer. `weight` is [out, in] row-major (torch's nn.Linear layout), `bias` [out].
   // INVALID_ARGUMENT when `in` does not match the previous layer's output or sizes disagree.
@@ -46,9 +58,7 @@ class Mlp {
   // Returns the first output row inside `scratch` (stride output_stride()); valid until the next
   // call with the same scratch.
   const float* Forward(const float* input, int input_stride, int n, MlpScratch& scratch) const;
-
-  // True when the AVX2/FMA kernel is in use on this CPU.
-  static bool UsesAvx2();
+  MlpIsa isa() const { return isa_; }
 
  private:
   struct Layer {
@@ -57,6 +67,7 @@ class Mlp {
     std::vector<float> bias;  // [out_padded], zero beyond `out`
     Activation activation = Activation::kNone;
   };
+  MlpIsa isa_;
   std::vector<Layer> layers_;
   int max_width_ = 0;
 };
