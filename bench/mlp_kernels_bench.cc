@@ -261,10 +261,11 @@ void BM_Libxsmm(benchmark::State& state, const Net& net) {
   Finish(state, net);
 }
 
-#define VTS_NET_BENCHMARKS(name, net)                              \
-  BENCHMARK_CAPTURE(BM_Ours, name##_Avx2, net, MlpIsa::kAvx2);     \
-  BENCHMARK_CAPTURE(BM_Ours, name##_Avx512, net, MlpIsa::kAvx512); \
-  BENCHMARK_CAPTURE(BM_OneDnn, name, net);                         \
+#define VTS_NET_BENCHMARKS(name, net)                                         \
+  BENCHMARK_CAPTURE(BM_Ours, name##_Avx2, net, MlpIsa::kAvx2);                \
+  BENCHMARK_CAPTURE(BM_Ours, name##_Avx512, net, MlpIsa::kAvx512);            \
+  BENCHMARK_CAPTURE(BM_Ours, name##_Avx512Bf16, net, MlpIsa::kAvx512Bf16);    \
+  BENCHMARK_CAPTURE(BM_OneDnn, name, net);                                    \
   BENCHMARK_CAPTURE(BM_Libxsmm, name, net)
 
 VTS_NET_BENCHMARKS(FloorDensity100, kFloorDensity);

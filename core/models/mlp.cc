@@ -3,6 +3,8 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
 #include "absl/strings/str_cat.h"
 
@@ -193,6 +195,105 @@ __attribute__((target("avx512f,avx2,fma"))) void DenseAvx512(const float* a, int
   // Widths are padded to 8, not 16: the last 8 columns take the AVX2 tile (same sums).
   if (col < ldw) PanelAvx2<1>(a, lda, n, k, wt + col, ldw, bias + col, c + col, act);
 }
+
+// The BF16 kernel: out = act(bias + Σ_p x-pair_p · w-pair_p), each vdpbf16ps adding two products of
+// bf16 values to an FP32 accumulator; 16 outputs per register, 2 inputs per step.
+uint32_t Bf16(float f) {  // round to nearest even
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return (u + 0x7FFF + ((u >> 16) & 1)) >> 16;
+}
+
+template <int R, int V>
+__attribute__((target("avx512f,avx512bf16,avx2,fma"))) void TileBf16(
+    const uint32_t* x, int ldx, const uint32_t* wt, int ldw, const float* bias, float* c, int ldc,
+    int cols, int pairs, int rows, Activation act) {
+  __m512 acc[R][V];
+  for (int v = 0; v < V; ++v) {
+    const __m512 b = _mm512_loadu_ps(bias + 16 * v);
+    for (int r = 0; r < R; ++r) acc[r][v] = b;
+  }
+  const uint32_t* row[R];
+  for (int r = 0; r < R; ++r) row[r] = x + static_cast<size_t>(std::min(r, rows - 1)) * ldx;
+  for (int p = 0; p < pairs; ++p) {
+    __m512bh w[V];
+    for (int v = 0; v < V; ++v) {
+      w[v] = (__m512bh)_mm512_loadu_si512(wt + static_cast<size_t>(p) * ldw + 16 * v);
+    }
+    for (int r = 0; r < R; ++r) {
+      const __m512bh xr = (__m512bh)_mm512_set1_epi32(static_cast<int>(row[r][p]));
+      for (int v = 0; v < V; ++v) acc[r][v] = _mm512_dpbf16_ps(acc[r][v], xr, w[v]);
+    }
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 slope = _mm512_set1_ps(kLeakySlope);
+#pragma GCC unroll 16
+  for (int r = 0; r < R; ++r) {
+#pragma GCC unroll 4
+    for (int v = 0; v < V; ++v) {
+      if (r >= rows) continue;  // see TileAvx2
+      __m512 y = acc[r][v];
+      if (act == Activation::kRelu) {
+        y = _mm512_max_ps(y, zero);
+      } else if (act == Activation::kLeakyRelu) {
+        y = _mm512_max_ps(y, _mm512_mul_ps(y, slope));
+      }
+      // Rows are padded to 8 floats, the pairs to 16: the last register may hold 8 columns.
+      const int left = cols - 16 * v;
+      _mm512_mask_storeu_ps(c + static_cast<size_t>(r) * ldc + 16 * v,
+                            left >= 16 ? 0xFFFF : 0x00FF, y);
+    }
+  }
+}
+
+template <int R, int V>
+__attribute__((target("avx512f,avx512bf16,avx2,fma"))) void PanelBf16(
+    const uint32_t* x, int ldx, int n, const uint32_t* wt, int ldw, const float* bias, float* c,
+    int ldc, int cols, int pairs, Activation act) {
+  int r = 0;
+  for (; r + R <= n; r += R) {
+    TileBf16<R, V>(x + static_cast<size_t>(r) * ldx, ldx, wt, ldw, bias,
+                   c + static_cast<size_t>(r) * ldc, ldc, cols, pairs, R, act);
+  }
+  if (r < n) {
+    TileBf16<4, V>(x + static_cast<size_t>(r) * ldx, ldx, wt, ldw, bias,
+                   c + static_cast<size_t>(r) * ldc, ldc, cols, pairs, std::min(4, n - r), act);
+    r += 4;
+  }
+  if (r < n) {
+    TileBf16<4, V>(x + static_cast<size_t>(r) * ldx, ldx, wt, ldw, bias,
+                   c + static_cast<size_t>(r) * ldc, ldc, cols, pairs, n - r, act);
+  }
+}
+
+void DenseBf16(const float* a, int lda, int n, int k, const uint32_t* wt, int ld16, int ldc,
+               const float* bias, float* c, Activation act, std::vector<uint32_t>& xp) {
+  const int pairs = (k + 1) / 2;
+  if (xp.size() < static_cast<size_t>(n) * pairs) xp.resize(static_cast<size_t>(n) * pairs);
+  for (int r = 0; r < n; ++r) {
+    const float* ar = a + static_cast<size_t>(r) * lda;
+    for (int p = 0; p < pairs; ++p) {
+      const float hi = 2 * p + 1 < k ? ar[2 * p + 1] : 0.0f;
+      xp[static_cast<size_t>(r) * pairs + p] = Bf16(ar[2 * p]) | (Bf16(hi) << 16);
+    }
+  }
+  for (int col = 0; col < ldc;) {
+    const int left = ldc - col;
+    if (n == 1 && ld16 - col >= 64) {
+      PanelBf16<1, 4>(xp.data(), pairs, n, wt + col, ld16, bias + col, c + col, ldc, left, pairs,
+                      act);
+      col += 64;
+    } else if (ld16 - col >= 32) {
+      PanelBf16<8, 2>(xp.data(), pairs, n, wt + col, ld16, bias + col, c + col, ldc, left, pairs,
+                      act);
+      col += 32;
+    } else {
+      PanelBf16<8, 1>(xp.data(), pairs, n, wt + col, ld16, bias + col, c + col, ldc, left, pairs,
+                      act);
+      col += 16;
+    }
+  }
+}
 #pragma GCC diagnostic pop
 
 // Portable fallback with the same summation order per output (bias, then i = 0..k-1), though FMA
@@ -222,12 +323,18 @@ bool Mlp::Supports(MlpIsa isa) {
     case MlpIsa::kPortable: return true;
     case MlpIsa::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     case MlpIsa::kAvx512: return Supports(MlpIsa::kAvx2) && __builtin_cpu_supports("avx512f");
+    case MlpIsa::kAvx512Bf16:
+      return Supports(MlpIsa::kAvx512) && __builtin_cpu_supports("avx512bf16");
   }
   return false;
 }
 
 MlpIsa Mlp::BestIsa() {
-  static const MlpIsa best = Supports(MlpIsa::kAvx512) ? MlpIsa::kAvx512
+  const char* bf16 = std::getenv("VTS_MLP_BF16");
+  static const MlpIsa best = (bf16 != nullptr && std::string(bf16) == "1" &&
+                              Supports(MlpIsa::kAvx512Bf16))
+                                 ? MlpIsa::kAvx512Bf16
+                             : Supports(MlpIsa::kAvx512) ? MlpIsa::kAvx512
                              : Supports(MlpIsa::kAvx2) ? MlpIsa::kAvx2
                                                        : MlpIsa::kPortable;
   return best;
@@ -252,11 +359,21 @@ absl::Status Mlp::AddLayer(const std::vector<float>& weight, const std::vector<f
   layer.out_padded = (out + 7) / 8 * 8;
   layer.activation = activation;
   layer.wt.assign(static_cast<size_t>(in) * layer.out_padded, 0.0f);
-  layer.bias.assign(layer.out_padded, 0.0f);
+  layer.bias.assign((out + 15) / 16 * 16, 0.0f);  // the BF16 tile reads 16 at a time
   for (int o = 0; o < out; ++o) {
     layer.bias[o] = bias[o];
     for (int i = 0; i < in; ++i) {
       layer.wt[static_cast<size_t>(i) * layer.out_padded + o] = weight[static_cast<size_t>(o) * in + i];
+    }
+  }
+  if (isa_ == MlpIsa::kAvx512Bf16) {
+    const int pairs = (in + 1) / 2, ld16 = (out + 15) / 16 * 16;
+    layer.wt_pairs.assign(static_cast<size_t>(pairs) * ld16, 0);
+    for (int o = 0; o < out; ++o) {
+      for (int i = 0; i < in; ++i) {
+        layer.wt_pairs[static_cast<size_t>(i / 2) * ld16 + o] |=
+            Bf16(weight[static_cast<size_t>(o) * in + i]) << (16 * (i % 2));
+      }
     }
   }
   max_width_ = std::max(max_width_, layer.out_padded);
@@ -284,7 +401,10 @@ const float* Mlp::Forward(const float* input, int input_stride, int n, MlpScratc
   int src_stride = input_stride;
   float* dst = scratch.a.data();
   for (const Layer& layer : layers_) {
-    if (n > 0) {
+    if (n > 0 && isa_ == MlpIsa::kAvx512Bf16) {
+      DenseBf16(src, src_stride, n, layer.in, layer.wt_pairs.data(), (layer.out + 15) / 16 * 16,
+                layer.out_padded, layer.bias.data(), dst, layer.activation, scratch.pairs);
+    } else if (n > 0) {
       const auto dense = isa_ == MlpIsa::kAvx512 ? DenseAvx512
                          : isa_ == MlpIsa::kAvx2 ? DenseAvx2
                                                  : DensePortable;

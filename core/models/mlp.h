@@ -8,6 +8,7 @@
 // steady-state calls do not allocate.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,11 +22,15 @@ enum class Activation { kNone, kRelu, kLeakyRelu };  // LeakyReLU slope 0.2 (the
 // The kernels Forward can run. Both SIMD kernels sum every output in the same order with FMAs
 // (bias, then inputs 0..in-1), so kAvx512 and kAvx2 agree to the bit and a plan does not depend on
 // which one the machine has; kPortable (no FMA) rounds differently.
-enum class MlpIsa { kPortable, kAvx2, kAvx512 };
+// kAvx512Bf16 rounds weights and layer inputs to bf16 and sums pairs (vdpbf16ps) in FP32: faster,
+// not bit-equal, never picked by BestIsa (VTS_MLP_BF16=1 in the environment turns it on where the
+// CPU has AVX512_BF16, an experiment: docs/learned-models.md).
+enum class MlpIsa { kPortable, kAvx2, kAvx512, kAvx512Bf16 };
 
 // Ping-pong activation buffers of one forward pass; grows once, then reused.
 struct MlpScratch {
   std::vector<float> a, b;
+  std::vector<uint32_t> pairs;  // kAvx512Bf16: the layer input as bf16 pairs
 };
 
 // The proposers' input batch: `n` rows of [e (e_dim values), ε ~ N(0, I_noise_dim)], written to
@@ -65,6 +70,8 @@ class Mlp {
     int in = 0, out = 0, out_padded = 0;
     std::vector<float> wt;    // [in, out_padded] row-major: wt[i·out_padded + o] = W[o, i]
     std::vector<float> bias;  // [out_padded], zero beyond `out`
+    // kAvx512Bf16: [ceil(in/2), out rounded up to 16] pairs (W[o, 2p], W[o, 2p+1]) as bf16.
+    std::vector<uint32_t> wt_pairs;
     Activation activation = Activation::kNone;
   };
   MlpIsa isa_;
