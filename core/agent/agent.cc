@@ -120,14 +120,19 @@ absl::Status Agent::Restore(AgentState state) {
   if (!p.states.allFinite() || !p.weights.allFinite() || (p.weights.array() < 0).any()) {
     return absl::InvalidArgumentError("belief: states and weights must be finite, weights >= 0");
   }
-  // Transitions and proposals keep particles in the domain's box (the conformance tests check
-  // both); the leaf values and walls assume it, and a far-off state overflowed their arithmetic.
+  // A far-off state overflowed the leaf values' arithmetic (a forged snapshot), so particles must
+  // lie within one box width of the domain's box. Not inside the box itself: a session's own
+  // belief can stray slightly past it (a floor/v1 session's particle did, and its restore on
+  // another replica failed DATA_LOSS), and the domain's rules handle that.
   const domain::DomainSpec& spec = domain_->spec();
+  const Eigen::ArrayXf margin = (spec.state_upper - spec.state_lower).array();
+  const Eigen::ArrayXf lowest = spec.state_lower.array() - margin;
+  const Eigen::ArrayXf highest = spec.state_upper.array() + margin;
   for (int i = 0; i < p.size(); ++i) {
-    if ((p.states.row(i).transpose().array() < spec.state_lower.array()).any() ||
-        (p.states.row(i).transpose().array() > spec.state_upper.array()).any()) {
+    if ((p.states.row(i).transpose().array() < lowest).any() ||
+        (p.states.row(i).transpose().array() > highest).any()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("belief: particle ", i, " lies outside the domain's state bounds"));
+          absl::StrCat("belief: particle ", i, " lies outside the domain's state bounds by more than the box's size"));
     }
   }
   // The filter keeps weights normalized; float rounding over 10^4 particles stays far inside this.
