@@ -17,6 +17,7 @@ endif()
 
 option(VTS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VTS_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+# The one option on what the code can do: the LibTorch trainer (vts_training, vts-train).
 option(VTS_WITH_TORCH "Build the LibTorch trainer when LibTorch is installed" ON)
 # scripts/fuzz.sh: the libFuzzer targets of fuzz/, in a clang build tree of their own.
 option(VTS_FUZZ "Build the libFuzzer targets (clang only) instead of registering their ctest runs" OFF)
@@ -38,6 +39,13 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# Found here so that its imported targets are visible in every folder that links vts_training.
+if(VTS_WITH_TORCH)
+  find_package(Torch QUIET)
+endif()
+if(NOT Torch_FOUND)
+  message(STATUS "LibTorch not found or VTS_WITH_TORCH off: vts_training and vts-train are not built")
+endif()
 
 # -DVTS_GIT_VERSION=... names a build made without .git (the image's build stage).
 if(NOT VTS_GIT_VERSION)
@@ -48,13 +56,14 @@ if(NOT VTS_GIT_VERSION)
   set(VTS_GIT_VERSION "unknown")
 endif()
 
+# Layers in dependency order: core/ (vts_core, vts_models, vts_eval, vts_training) → proto/ →
+# wire/ → server/ and client/; tools/ holds the in-process binaries.
 add_subdirectory(core)
+add_subdirectory(proto)
+add_subdirectory(wire)
+add_subdirectory(server)
+add_subdirectory(client)
 add_subdirectory(tools)
-foreach(dir proto wire server client)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
 
 if(VTS_BUILD_TESTS)
   enable_testing()

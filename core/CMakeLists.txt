@@ -1,28 +1,53 @@
-# vts_core: domains, belief and filter, planner, oracle models, agent and evaluation.
-# Depends on Eigen, abseil and OpenCV only; never on gRPC, protobuf or LibTorch.
+# core/: the library, by layer (docs/layout.md). Nothing here includes gRPC or a generated .pb.h,
+# and only vts_training includes LibTorch.
+#   vts_core      util, domains, oracle models, belief and filter, planner, agent
+#   vts_models    bundle format, torch-free learned models, model loader and the agent options a
+#                 bundle's manifest carries (agent/tuned_options.cc)
+#   vts_eval      the evaluation harness (episodes, reports, pictures), for vts-eval and vts-client
+#   vts_quick_eval  seeded Floor episodes on any model (torch-free), for vts-train
+#   vts_training  LibTorch networks, data and trainers (only when VTS_WITH_TORCH found LibTorch)
 add_library(vts_core
-  agent/agent.cc
   util/progress_bar.cc
   util/thread_team.cc
-  belief/particle_belief.cc
-  belief/particle_filter.cc
+  domain/detour_field.cc
   domain/domain_factory.cc
   domain/floor_positioning.cc
+  domain/hallway_renderer.cc
+  domain/image_dataset.cc
+  domain/light_dark.cc
   models/floor_oracle_model.cc
   models/oracle_factory.cc
   models/timed_observation_model.cc
+  belief/particle_belief.cc
+  belief/particle_filter.cc
   planner/pft_dpw.cc
   planner/planner_options.cc
   planner/search_tree.cc
+  agent/agent.cc
 )
 target_include_directories(vts_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(vts_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vts_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings Threads::Threads
+         opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE vts_warnings absl::str_format)
+
+add_library(vts_models
+  agent/tuned_options.cc
+  models/bundle.cc
+  models/lightdark_arch.cc
+  models/lightdark_model.cc
+  models/mlp.cc
+  models/mlp_floor_model.cc
+  models/model_loader.cc
+)
+target_link_libraries(vts_models
+  PUBLIC vts_core nlohmann_json::nlohmann_json absl::status absl::statusor absl::strings
   PRIVATE vts_warnings)
 
-# vts_eval: the evaluation harness (episodes, reports, pictures), shared by vts-eval and vts-client.
 add_library(vts_eval
   domain/floor_render.cc
+  domain/light_dark_render.cc
   domain/map_picture.cc
   eval/belief_spread.cc
   eval/environment.cc
@@ -36,6 +61,22 @@ target_link_libraries(vts_eval
   PUBLIC vts_core nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE vts_warnings absl::str_format)
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/learned.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/lightdark_learned.cmake OPTIONAL)
+add_library(vts_quick_eval training/quick_eval.cc)
+target_link_libraries(vts_quick_eval PUBLIC vts_models Threads::Threads PRIVATE vts_warnings)
+
+if(Torch_FOUND)
+  add_library(vts_training
+    training/floor_data.cc
+    training/floor_nets.cc
+    training/floor_trainer.cc
+    training/lightdark_data.cc
+    training/lightdark_nets.cc
+    training/lightdark_trainer.cc
+    training/torch_runtime.cc
+    training/train_loop.cc
+  )
+  target_link_libraries(vts_training PUBLIC vts_models ${TORCH_LIBRARIES} PRIVATE vts_warnings)
+  target_compile_definitions(vts_training PRIVATE VTS_GIT_VERSION="${VTS_GIT_VERSION}")
+  # LibTorch's headers trip -Wpedantic/-Wextra; keep our warnings on our code only.
+  target_compile_options(vts_training PRIVATE -Wno-pedantic -Wno-extra -Wno-unused-parameter)
+endif()

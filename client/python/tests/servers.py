@@ -1,7 +1,7 @@
 """Real vts-server processes for the tests, on loopback ports; every wait is bounded.
 
 VTS_SERVER_BIN, VTS_MODELS and VTS_WORLD_BIN name the build's binaries and the model folder
-(ctest sets them; see tests/service.cmake)."""
+(ctest sets them; see tests/client/CMakeLists.txt)."""
 import os
 import signal
 import subprocess

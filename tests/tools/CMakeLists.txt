@@ -1,0 +1,4 @@
+# Tests of tools/: vts-eval's first episode replays exactly (same seed, same actions).
+add_test(NAME eval_first_episode_replays
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval_replay_test.py
+                 --eval_bin $<TARGET_FILE:vts-eval>)
