@@ -8,7 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/latency_stats.h"
+#include "core/util/percentile.h"
 
 namespace vts::client {
 namespace {

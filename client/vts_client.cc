@@ -20,11 +20,11 @@
 #include "absl/strings/str_format.h"
 #include "client/channel_credentials.h"
 #include "client/channel.h"
-#include "client/latency_stats.h"
 #include "client/remote_controller.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
+#include "core/util/percentile.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051",
           "vts-server address: host:port, a list IP:PORT,IP:PORT (calls balanced round robin), or "
@@ -112,14 +112,14 @@ absl::Status Run() {
   if (!first_error.ok()) return first_error;
 
   const eval::Summary summary = eval::Summarize(results);
-  const double rtt_p50 = client::Percentile(round_trips, 50);
+  const double rtt_p50 = Percentile(round_trips, 50);
   const double overhead = rtt_p50 - summary.plan_ms_p50;
   std::cout << eval::FormatTable(absl::StrCat(domain_name, " vts/", remote.model, " (remote)"),
                                  summary);
   std::cout << absl::StrFormat(
       "round trip ms: p50 %.3f  p90 %.3f  p99 %.3f   server plan ms p50 %.3f   service overhead "
       "p50 %.3f ms   retries %d\n",
-      rtt_p50, client::Percentile(round_trips, 90), client::Percentile(round_trips, 99),
+      rtt_p50, Percentile(round_trips, 90), Percentile(round_trips, 99),
       summary.plan_ms_p50, overhead, retries);
   const std::string json_path = absl::GetFlag(FLAGS_json);
   if (!json_path.empty()) {
@@ -134,8 +134,8 @@ absl::Status Run() {
                              {"runner", "vts-client"}};
     nlohmann::json report = eval::ToJson(summary, results, config);
     report["service"] = {{"round_trip_ms_p50", rtt_p50},
-                         {"round_trip_ms_p90", client::Percentile(round_trips, 90)},
-                         {"round_trip_ms_p99", client::Percentile(round_trips, 99)},
+                         {"round_trip_ms_p90", Percentile(round_trips, 90)},
+                         {"round_trip_ms_p99", Percentile(round_trips, 99)},
                          {"server_plan_ms_p50", summary.plan_ms_p50},
                          {"overhead_ms_p50", overhead},
                          {"decisions", round_trips.size()},

@@ -30,12 +30,12 @@
 #include "client/channel.h"
 #include "client/channel_credentials.h"
 #include "client/latency_histogram.h"
-#include "client/latency_stats.h"
 #include "client/load_pacer.h"
 #include "client/retry.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/environment.h"
 #include "core/eval/report.h"
+#include "core/util/percentile.h"
 #include "vts/v1/planner.grpc.pb.h"
 #include "wire/proto_convert.h"
 #include "wire/status_convert.h"
@@ -288,17 +288,17 @@ absl::Status Run() {
     std::string code_text;
     for (const auto& [code, n] : by_code) code_text += absl::StrFormat("%s=%d ", code, n);
     std::printf("%-16s %9zu %10.1f %9.3f %9.3f %9.3f %11.3f %11.3f  %s\n", rpc.c_str(), ms.size(),
-                throughput, vts::client::Percentile(ms, 50), vts::client::Percentile(ms, 90),
-                vts::client::Percentile(ms, 99), vts::client::Percentile(errors, 50),
-                vts::client::Percentile(errors, 99), code_text.c_str());
+                throughput, vts::Percentile(ms, 50), vts::Percentile(ms, 90),
+                vts::Percentile(ms, 99), vts::Percentile(errors, 50),
+                vts::Percentile(errors, 99), code_text.c_str());
     report["rpcs"][rpc] = {{"ok", ms.size()},
                            {"throughput_per_s", throughput},
-                           {"p50_ms", vts::client::Percentile(ms, 50)},
-                           {"p90_ms", vts::client::Percentile(ms, 90)},
-                           {"p99_ms", vts::client::Percentile(ms, 99)},
+                           {"p50_ms", vts::Percentile(ms, 50)},
+                           {"p90_ms", vts::Percentile(ms, 90)},
+                           {"p99_ms", vts::Percentile(ms, 99)},
                            {"errors", errors.size()},
-                           {"error_p50_ms", vts::client::Percentile(errors, 50)},
-                           {"error_p99_ms", vts::client::Percentile(errors, 99)},
+                           {"error_p50_ms", vts::Percentile(errors, 50)},
+                           {"error_p99_ms", vts::Percentile(errors, 99)},
                            {"codes", by_code}};
   }
   if (rate > 0 && pacer.late_sends() > 0) {

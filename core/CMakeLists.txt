@@ -7,8 +7,10 @@
 #   vts_quick_eval  seeded Floor episodes on any model (torch-free), for vts-train
 #   vts_training  LibTorch networks, data and trainers (only when VTS_WITH_TORCH found LibTorch)
 add_library(vts_core
+  util/percentile.cc
   util/progress_bar.cc
   util/thread_team.cc
+  util/weighted_draw.cc
   domain/detour_field.cc
   domain/domain_factory.cc
   domain/floor_positioning.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "core/util/weighted_draw.h"
 
 namespace vts::belief {
 

@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
-#include "core/belief/particle_belief.h"
 #include "core/domain/compass.h"
+#include "core/util/weighted_draw.h"
 
 namespace vts::domain {
 
@@ -131,7 +131,7 @@ Observation FloorPositioning::Sense(StateRow state, Rng& rng) const {
 double FloorPositioning::RolloutValue(const ParticleSet& belief, Rng& rng) const {
   // "Uncertainty collapses now": one particle, drawn by weight, stands for the truth; walk straight
   // to its goal, and the goal reward counts in proportion to how much of the belief agrees.
-  const int pick = belief::SampleByWeight(belief.weights, rng);
+  const int pick = SampleByWeight(belief.weights, rng);
   const float px = belief.states(pick, 0), py = belief.states(pick, 1);
   const bool upper = IsUpperFloor(py);
   const Disc& goal = GoalFor(py);

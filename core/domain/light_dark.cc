@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/belief/particle_belief.h"
 #include "core/domain/compass.h"
 
 namespace vts::domain {

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/util/percentile.h"
 
 namespace vts::eval {
 namespace {
@@ -22,15 +23,6 @@ MeanSe Stats(const std::vector<double>& v) {
     s.se = std::sqrt(var / v.size());
   }
   return s;
-}
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double rank = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(rank));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (rank - lo) * (v[hi] - v[lo]);
 }
 
 double MeanOf(const std::vector<double>& v) { return Stats(v).mean; }
@@ -70,9 +62,9 @@ Summary Summarize(const std::vector<EpisodeResult>& episodes) {
   s.steps_all = Stats(steps_all);
   s.plan_ms_all = Stats(plan_all);
   s.particle_dist_all = Stats(dist_all);
-  s.plan_ms_p50 = Percentile(decisions, 0.50);
-  s.plan_ms_p90 = Percentile(decisions, 0.90);
-  s.plan_ms_p99 = Percentile(decisions, 0.99);
+  s.plan_ms_p50 = Percentile(decisions, 50);
+  s.plan_ms_p90 = Percentile(decisions, 90);
+  s.plan_ms_p99 = Percentile(decisions, 99);
   s.trap_entries_mean = MeanOf(traps);
   return s;
 }

@@ -10,6 +10,7 @@
 #include "core/belief/particle_belief.h"
 #include "core/models/timed_observation_model.h"
 #include "core/planner/child_selection.h"
+#include "core/util/weighted_draw.h"
 
 namespace vts::planner {
 PftDpwPlanner::PftDpwPlanner(const domain::Domain& domain, const models::ObservationModel& model,
@@ -128,7 +129,7 @@ int64_t PftDpwPlanner::Grow(const ParticleSet& root, Rng& rng, const StopConditi
     tree.Particles(root_id) = root.states;
     ws.root_weights = root.weights;
   } else {
-    belief::SystematicResample(root.states, root.weights, rng, tree.Particles(root_id));
+    SystematicResample(root.states, root.weights, rng, tree.Particles(root_id));
     ws.root_weights.setConstant(n, 1.0f / n);
   }
   int64_t queries = 0;
@@ -227,7 +228,7 @@ int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rn
   if (terminal) return child;
   ws.weights /= alive;
 
-  const int observed = belief::SampleByWeight(ws.weights, rng);
+  const int observed = SampleByWeight(ws.weights, rng);
   model_.Generate(ws.moved.row(observed), rng, ws.imagined);
   model_.Density(ws.imagined, ws.moved, ws.scores);
   Eigen::VectorXf& log_weights = ws.node_view.weights;
@@ -235,7 +236,7 @@ int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rn
   belief::ApplyLikelihood(options_.likelihood_rule, ws.scores, log_weights);
   if (!belief::NormalizeLogWeights(log_weights)) log_weights = ws.weights;
 
-  belief::SystematicResample(ws.moved, log_weights, rng, tree.Particles(child));
+  SystematicResample(ws.moved, log_weights, rng, tree.Particles(child));
   return child;
 }
 
