@@ -16,17 +16,17 @@ target_link_libraries(vts_client PUBLIC vts_eval vts_wire vts_proto gRPC::grpc++
   PRIVATE vts_warnings)
 
 add_executable(vts-client vts_client.cc)
-target_link_libraries(vts-client PRIVATE vts_client vts_channel vts_warnings absl::flags absl::flags_parse
+target_link_libraries(vts-client PRIVATE vts_client vts_channel vts_warnings vts_command_line
   absl::str_format)
 
 add_executable(vts-loadgen vts_loadgen.cc latency_histogram.cc)
-target_link_libraries(vts-loadgen PRIVATE vts_client vts_channel vts_warnings absl::flags
-  absl::flags_parse absl::str_format Threads::Threads)
+target_link_libraries(vts-loadgen PRIVATE vts_client vts_channel vts_warnings vts_command_line
+  absl::str_format Threads::Threads)
 
 add_executable(vts-health vts_health.cc)
-target_link_libraries(vts-health PRIVATE vts_channel vts_proto gRPC::grpc++ vts_warnings absl::flags
-  absl::flags_parse)
+target_link_libraries(vts-health PRIVATE vts_channel vts_proto gRPC::grpc++ vts_warnings
+  vts_command_line)
 
 add_executable(vts-world vts_world.cc)
-target_link_libraries(vts-world PRIVATE vts_eval vts_warnings absl::flags absl::flags_parse
+target_link_libraries(vts-world PRIVATE vts_eval vts_warnings vts_command_line
   absl::strings nlohmann_json::nlohmann_json)

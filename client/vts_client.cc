@@ -14,8 +14,6 @@
 #include <thread>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/channel_credentials.h"
@@ -24,6 +22,7 @@
 #include "core/domain/domain_factory.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
+#include "core/util/command_line.h"
 #include "core/util/percentile.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051",
@@ -148,8 +147,8 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Evaluates a remote VTS planning service over N episodes.");
-  absl::ParseCommandLine(argc, argv);
+  vts::ParseCommandLine(argc, argv,
+                        "Evaluates a remote VTS planning service over N episodes.");
   const absl::Status status = Run();
   if (!status.ok()) {
     std::fprintf(stderr, "vts-client: %s\n", status.ToString().c_str());

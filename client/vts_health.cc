@@ -10,9 +10,8 @@
 #include <thread>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "client/channel_credentials.h"
+#include "core/util/command_line.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "server address");
@@ -21,8 +20,7 @@ ABSL_FLAG(double, timeout_s, 2, "deadline of one check");
 ABSL_FLAG(double, wait_s, 0, "poll until SERVING for up to this long");
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Checks a gRPC server's grpc.health.v1 status.");
-  absl::ParseCommandLine(argc, argv);
+  vts::ParseCommandLine(argc, argv, "Checks a gRPC server's grpc.health.v1 status.");
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
       vts::client::ChannelCredentialsFromFlags();
   if (!credentials.ok()) {

@@ -21,8 +21,6 @@
 #include <thread>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -35,6 +33,7 @@
 #include "core/domain/domain_factory.h"
 #include "core/eval/environment.h"
 #include "core/eval/report.h"
+#include "core/util/command_line.h"
 #include "core/util/percentile.h"
 #include "vts/v1/planner.grpc.pb.h"
 #include "wire/proto_convert.h"
@@ -329,8 +328,7 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Load generator for vts-server (perf_analyzer style).");
-  absl::ParseCommandLine(argc, argv);
+  vts::ParseCommandLine(argc, argv, "Load generator for vts-server (perf_analyzer style).");
   if (absl::Status st = Run(); !st.ok()) {
     std::fprintf(stderr, "vts-loadgen: %s\n", st.ToString().c_str());
     return 1;

@@ -16,13 +16,12 @@
 #include <string>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "core/domain/domain_factory.h"
 #include "core/domain/floor_positioning.h"
 #include "core/eval/environment.h"
+#include "core/util/command_line.h"
 #include "nlohmann/json.hpp"
 
 ABSL_FLAG(std::string, domain, "floor", "floor, lightdark or lightdark-occlusion");
@@ -108,10 +107,10 @@ class World {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  vts::ParseCommandLine(
+      argc, argv,
       "Serves a domain's simulated world on stdin/stdout: reset SEED | step ACTION | set X Y "
       "[THETA], one JSON reply per line.");
-  absl::ParseCommandLine(argc, argv);
   auto domain = vts::domain::MakeDomain(absl::GetFlag(FLAGS_domain));
   if (!domain.ok()) {
     std::cerr << "vts-world: " << domain.status() << "\n";

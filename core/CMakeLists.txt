@@ -6,6 +6,7 @@
 #   vts_eval      the evaluation harness (episodes, reports, pictures), for vts-eval and vts-client
 #   vts_quick_eval  seeded Floor episodes on any model (torch-free), for vts-train
 #   vts_training  LibTorch networks, data and trainers (only when VTS_WITH_TORCH found LibTorch)
+#   vts_command_line  how every binary parses its flags (util/command_line.h)
 add_library(vts_core
   util/percentile.cc
   util/progress_bar.cc
@@ -65,6 +66,12 @@ target_link_libraries(vts_eval
 
 add_library(vts_quick_eval training/quick_eval.cc)
 target_link_libraries(vts_quick_eval PUBLIC vts_models Threads::Threads PRIVATE vts_warnings)
+
+add_library(vts_command_line util/command_line.cc)
+target_include_directories(vts_command_line PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vts_command_line
+  PUBLIC absl::flags absl::strings
+  PRIVATE absl::flags_config absl::flags_parse absl::flags_usage vts_warnings)
 
 if(Torch_FOUND)
   add_library(vts_training

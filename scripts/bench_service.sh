@@ -31,7 +31,7 @@ start_server "$port" --workers 2
 echo "== remote vs in-process, $model, 20 episodes, seed 1"
 "$bin/vts-client" --server "127.0.0.1:$port" --model "$model" --episodes 20 --seed 1 \
     --json "$out/client.json" | tee "$out/client.txt"
-"$bin/vts-eval" --model "models/$model" --episodes 20 --seed 1 --json "$out/eval.json" \
+"$bin/vts-eval" --model_dir "models/$model" --episodes 20 --seed 1 --json "$out/eval.json" \
     >"$out/eval.txt"
 /usr/bin/python3 - "$out/client.json" "$out/eval.json" <<'EOF'
 import json, sys

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 build/bin/vts-eval --domain floor --episodes 1 --seed 1 --render "$out/floor" >/dev/null
-build/bin/vts-eval --domain lightdark --model models/lightdark/v3 --episodes 1 --seed 1 \
+build/bin/vts-eval --domain lightdark --model_dir models/lightdark/v3 --episodes 1 --seed 1 \
   --render "$out/lightdark" >/dev/null
 cp "$out/floor/episode_0_step_005.png" docs/images/floor_step.png
 cp "$out/floor/episode_0.png" docs/images/floor_episode.png

@@ -8,7 +8,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
 
 add_library(vts_server
-  command_line.cc
   auth.cc
   grpc_server.cc
   log.cc
@@ -32,7 +31,6 @@ target_link_libraries(vts_server
   PRIVATE vts_warnings absl::str_format)
 
 add_executable(vts-server main.cc)
-target_link_libraries(vts-server PRIVATE vts_server vts_warnings
-  absl::flags absl::flags_parse)
+target_link_libraries(vts-server PRIVATE vts_server vts_command_line vts_warnings)
 # Only metrics.cc sees the version, so a new commit recompiles one file.
 set_source_files_properties(metrics.cc PROPERTIES COMPILE_DEFINITIONS VTS_GIT_VERSION="${VTS_GIT_VERSION}")

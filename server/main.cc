@@ -18,12 +18,10 @@
 #include <thread>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/command_line.h"
 #include "server/auth.h"
-#include "server/command_line.h"
 #include "server/grpc_server.h"
 #include "server/log.h"
 #include "server/metrics_http.h"
@@ -290,11 +288,10 @@ int main(int argc, char** argv) {
   sigset_t blocked = StopSignals();
   sigaddset(&blocked, SIGHUP);  // token reloads, also taken by Run()'s sigwait
   pthread_sigmask(SIG_BLOCK, &blocked, nullptr);
-  absl::SetProgramUsageMessage(
+  vts::ParseCommandLine(
+      argc, argv,
       "Hosts VTS planning sessions over gRPC. --flagfile=FILE reads flags from FILE (one "
       "--name=value a line); flags on the command line override it wherever --flagfile stands.");
-  std::vector<char*> args = vts::server::FlagfilesFirst(argc, argv);
-  absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
   if (absl::Status st = Run(); !st.ok()) {
     vts::server::LogLine(vts::server::LogLevel::kError,
                          {{"event", "exit"}, {"detail", st.ToString()}});

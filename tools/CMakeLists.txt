@@ -2,11 +2,10 @@
 # vts-localization (how much one Light-Dark observation localizes), vts-curves (anytime curves as
 # a PNG) and, with LibTorch, vts-train.
 add_executable(vts-eval vts_eval.cc)
-target_link_libraries(vts-eval PRIVATE vts_eval vts_models vts_warnings absl::flags absl::flags_parse)
+target_link_libraries(vts-eval PRIVATE vts_eval vts_models vts_warnings vts_command_line)
 
 add_executable(vts-localization vts_localization.cc)
-target_link_libraries(vts-localization PRIVATE vts_core vts_models vts_warnings absl::flags
-                      absl::flags_parse)
+target_link_libraries(vts-localization PRIVATE vts_core vts_models vts_warnings vts_command_line)
 
 add_executable(vts-curves vts_curves.cc)
 target_link_libraries(vts-curves PRIVATE vts_warnings absl::flags absl::flags_parse absl::strings
@@ -14,7 +13,6 @@ target_link_libraries(vts-curves PRIVATE vts_warnings absl::flags absl::flags_pa
 
 if(TARGET vts_training)
   add_executable(vts-train vts_train.cc)
-  target_link_libraries(vts-train PRIVATE vts_training vts_quick_eval vts_warnings absl::flags
-                        absl::flags_parse absl::flags_usage)
+  target_link_libraries(vts-train PRIVATE vts_training vts_quick_eval vts_warnings vts_command_line)
   target_compile_options(vts-train PRIVATE -Wno-pedantic)
 endif()

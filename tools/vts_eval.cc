@@ -1,7 +1,7 @@
 // vts-eval: runs N evaluation episodes in-process (the paper's protocol, docs/method.md §8) and
 // prints a paper-style table; --json writes the full report, --render writes pictures.
 //
-//   vts-eval --domain floor --model oracle --planner vts --episodes 1000 --seed 1 --json out.json
+//   vts-eval --domain floor --model_dir oracle --planner vts --episodes 1000 --seed 1 --json o.json
 #include <atomic>
 #include <cstdio>
 #include <iostream>
@@ -10,8 +10,6 @@
 #include <thread>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "core/agent/tuned_options.h"
 #include "core/domain/domain_factory.h"
@@ -20,11 +18,14 @@
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 #include "core/models/model_loader.h"
+#include "core/util/command_line.h"
 #include "core/util/progress_bar.h"
 #include "core/util/status_macros.h"
 
 ABSL_FLAG(std::string, domain, "floor", "domain: floor, lightdark or lightdark-occlusion");
-ABSL_FLAG(std::string, model, "oracle", "'oracle' or a model bundle directory");
+ABSL_FLAG(std::string, model_dir, "oracle",
+          "a model bundle folder (models/<domain>/<version>), or 'oracle' for the domain's "
+          "analytic model");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(int, first_episode, 0,
@@ -63,7 +64,7 @@ absl::Status Run() {
   auto domain_or = domain::MakeDomain(domain_name);
   if (!domain_or.ok()) return domain_or.status();
   std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
-  const std::string model_flag = absl::GetFlag(FLAGS_model);
+  const std::string model_flag = absl::GetFlag(FLAGS_model_dir);
   VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded,
                        models::LoadModel(model_flag, domain->spec().name));
   std::shared_ptr<const models::ObservationModel> model = loaded.model;
@@ -152,7 +153,7 @@ absl::Status Run() {
   const std::string json_path = absl::GetFlag(FLAGS_json);
   if (!json_path.empty()) {
     nlohmann::json config = {{"domain", domain_name},
-                             {"model", absl::GetFlag(FLAGS_model)},
+                             {"model", absl::GetFlag(FLAGS_model_dir)},
                              {"planner", planner_name},
                              {"seed", seed},
                              {"first_episode", first},
@@ -173,8 +174,7 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Evaluates a VTS planner in-process over N episodes.");
-  absl::ParseCommandLine(argc, argv);
+  vts::ParseCommandLine(argc, argv, "Evaluates a VTS planner in-process over N episodes.");
   const absl::Status status = Run();
   if (!status.ok()) {
     std::fprintf(stderr, "vts-eval: %s\n", status.ToString().c_str());

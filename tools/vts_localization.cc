@@ -7,19 +7,18 @@
 // calibrated G imagines observations that localize about as well as the real ones (the tree's
 // value of information rests on that).
 //
-//   vts-localization --model models/lightdark/v3 [--trials 300] [--seed 3]
+//   vts-localization --model_dir models/lightdark/v3 [--trials 300] [--seed 3]
 #include <cmath>
 #include <cstdio>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "core/belief/likelihood_rule.h"
 #include "core/belief/particle_belief.h"
 #include "core/domain/light_dark.h"
 #include "core/models/model_loader.h"
+#include "core/util/command_line.h"
 
-ABSL_FLAG(std::string, model, "models/lightdark/v3", "Light-Dark model bundle directory");
+ABSL_FLAG(std::string, model_dir, "models/lightdark/v3", "Light-Dark model bundle folder");
 ABSL_FLAG(int, trials, 300, "true states per region");
 ABSL_FLAG(int, particles, 100, "particles per belief");
 ABSL_FLAG(uint64_t, seed, 3, "random seed");
@@ -50,7 +49,7 @@ Localization Summarize(const models::ObservationModel& model, const Features& fe
 }
 
 int Run() {
-  auto model = models::LoadObservationModel(absl::GetFlag(FLAGS_model), "lightdark");
+  auto model = models::LoadObservationModel(absl::GetFlag(FLAGS_model_dir), "lightdark");
   if (!model.ok()) {
     std::fprintf(stderr, "vts-localization: %s\n", model.status().ToString().c_str());
     return 1;
@@ -103,8 +102,8 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  vts::ParseCommandLine(
+      argc, argv,
       "Measures how much one real or imagined Light-Dark observation localizes the agent.");
-  absl::ParseCommandLine(argc, argv);
   return Run();
 }

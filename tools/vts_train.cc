@@ -2,7 +2,7 @@
 // vts-train: offline training of the learned observation models into a model bundle.
 //   vts-train --domain floor --out models/floor/v2 [--steps N] [--stop_after N] [--resume] ...
 //   vts-train --domain lightdark --out models/lightdark/v4 [--arch reference] ...
-//   vts-train --eval_only --model models/floor/v1 [--eval_episodes 100] [--rule ratio|reference]
+//   vts-train --eval_only --model_dir models/floor/v1 [--eval_episodes 100] [--rule ratio|...]
 // After a Floor training, --eval_episodes N runs N seeded episodes with the new bundle
 // (core/training/quick_eval.h). Flags that apply to one domain are refused for the other.
 #include <cstdio>
@@ -11,9 +11,6 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
-#include "absl/flags/usage_config.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -22,6 +19,7 @@
 #include "core/training/lightdark_trainer.h"
 #include "core/training/quick_eval.h"
 #include "core/training/torch_runtime.h"
+#include "core/util/command_line.h"
 #include "core/util/status_macros.h"
 
 ABSL_FLAG(std::string, domain, "floor", "floor or lightdark");
@@ -64,8 +62,8 @@ ABSL_FLAG(int, stop_after, 0,
 ABSL_FLAG(bool, resume, false,
           "continue exactly from OUT/checkpoint (same options required; fresh if there is none)");
 ABSL_FLAG(bool, progress, true, "progress bar on stderr (when it is a terminal)");
-ABSL_FLAG(bool, eval_only, false, "evaluate --model instead of training (floor)");
-ABSL_FLAG(std::string, model, "", "with --eval_only: a Floor bundle folder, or \"oracle\"");
+ABSL_FLAG(bool, eval_only, false, "evaluate --model_dir instead of training (floor)");
+ABSL_FLAG(std::string, model_dir, "", "with --eval_only: a Floor bundle folder, or \"oracle\"");
 ABSL_FLAG(std::optional<int>, eval_episodes, std::nullopt,
           "floor: seeded episodes to run with the bundle after training (with --eval_only: 50 "
           "unless set)");
@@ -190,10 +188,10 @@ void PrintResult(const TrainResult& r, const std::string& out) {
 
 absl::Status Main() {
   if (absl::GetFlag(FLAGS_eval_only)) {
-    if (absl::GetFlag(FLAGS_model).empty()) {
-      return absl::InvalidArgumentError("--eval_only needs --model DIR (or oracle)");
+    if (absl::GetFlag(FLAGS_model_dir).empty()) {
+      return absl::InvalidArgumentError("--eval_only needs --model_dir DIR (or oracle)");
     }
-    return Evaluate(absl::GetFlag(FLAGS_model));
+    return Evaluate(absl::GetFlag(FLAGS_model_dir));
   }
   const std::string blas = TorchBlasInfo();
   if (!absl::StrContains(blas, "openblas")) {
@@ -224,16 +222,8 @@ absl::Status Main() {
 }  // namespace vts::training
 
 int main(int argc, char** argv) {
-  // --help lists this file's flags (abseil's default looks for a file named like the binary,
-  // vts-train, which the hyphen prevents).
-  absl::FlagsUsageConfig usage;
-  usage.contains_help_flags = [](absl::string_view file) {
-    return absl::StrContains(file, "vts_train");
-  };
-  usage.contains_helpshort_flags = usage.contains_help_flags;
-  absl::SetFlagsUsageConfig(usage);
-  absl::SetProgramUsageMessage("offline training of learned observation models into a bundle");
-  const std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
+  const std::vector<char*> rest = vts::ParseCommandLine(
+      argc, argv, "offline training of learned observation models into a bundle");
   if (rest.size() > 1) {
     std::fprintf(stderr, "vts-train: unexpected argument '%s'\n", rest[1]);
     return 2;

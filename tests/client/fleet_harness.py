@@ -238,13 +238,6 @@ def eval_model(args):
     return os.path.join(args.models, *args.model.split("/"))
 
 
-def eval_model_flag(args):
-    """vts-eval's bundle flag (--model_dir where it has one, else --model)."""
-    out = subprocess.run([args.eval_bin, "--help"], stdout=subprocess.PIPE,
-                         stderr=subprocess.STDOUT, text=True, timeout=30).stdout
-    return "--model_dir" if "-model_dir" in out else "--model"
-
-
 class Runs:
     """The two concurrent vts-client runs (through the proxy, through client-side balancing) and
     the in-process vts-eval run they must match. With `continuous`, a run that finishes is started
@@ -261,7 +254,7 @@ class Runs:
             self.spawn(name)
         self.eval_json = os.path.join(workdir, "eval.json")
         self.eval = Process("eval", workdir)
-        self.eval.spawn([args.eval_bin, eval_model_flag(args), eval_model(args), "--episodes",
+        self.eval.spawn([args.eval_bin, "--model_dir", eval_model(args), "--episodes",
                          str(EPISODES), "--seed", str(SEED), "--queries", str(args.queries),
                          "--json", self.eval_json])
 

@@ -119,7 +119,7 @@ def scenario_client(args, workdir):
         run([args.client_bin, "--server", server.address, "--model", remote_model,
              "--concurrency", "2", *common, client_json,
              *(["--render", client_render] if render else [])])
-        run([args.eval_bin, "--model", local_model, *common, eval_json,
+        run([args.eval_bin, "--model_dir", local_model, *common, eval_json,
              *(["--render", eval_render] if render else [])])
         remote = compare_actions(client_json, eval_json, episodes, what)
         if "overhead_ms_p50" not in remote["service"]:

@@ -1,4 +1,5 @@
 # Tests of core/, one binary per file of the library.
+vts_add_test(util/command_line_test LIBS vts_command_line)
 vts_add_test(domain/floor_positioning_test)
 vts_add_test(domain/floor_render_test LIBS vts_eval)
 vts_add_test(domain/light_dark_test)
@@ -31,3 +32,15 @@ if(TARGET vts_training)
     target_compile_options(${t} PRIVATE -Wno-pedantic -Wno-extra -Wno-unused-parameter)
   endforeach()
 endif()
+
+# Every binary's --help lists its own flags (util/command_line.h sets abseil's usage filter).
+set(vts_help_specs
+    $<TARGET_FILE:vts-eval>=model_dir,planner $<TARGET_FILE:vts-localization>=model_dir
+    $<TARGET_FILE:vts-server>=listen,models $<TARGET_FILE:vts-client>=server,model,tls_ca_file
+    $<TARGET_FILE:vts-loadgen>=server,model,tls_ca_file $<TARGET_FILE:vts-health>=service,tls_ca_file
+    $<TARGET_FILE:vts-world>=domain)
+if(TARGET vts-train)
+  list(APPEND vts_help_specs $<TARGET_FILE:vts-train>=model_dir,eval_only)
+endif()
+add_test(NAME command_line_help_lists_own_flags
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/util/help_flags_test.py ${vts_help_specs})

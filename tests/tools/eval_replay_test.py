@@ -10,9 +10,9 @@ import tempfile
 
 
 def evaluate(eval_bin, out, *flags):
-    subprocess.run([eval_bin, "--domain", "floor", "--model", "oracle", "--seed", "4", "--json", out,
-                    *flags], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                   timeout=120)
+    subprocess.run([eval_bin, "--domain", "floor", "--model_dir", "oracle", "--seed", "4",
+                    "--json", out, *flags], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL, timeout=120)
     return json.load(open(out))
 
 

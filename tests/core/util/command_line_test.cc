@@ -1,7 +1,7 @@
 // File: command_line_test.cc
 // FlagfilesFirst moves every --flagfile in front of the other flags (both spellings, order of the
 // files kept, "--" and what follows untouched), so the command line overrides a file.
-#include "server/command_line.h"
+#include "core/util/command_line.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace vts::server {
+namespace vts {
 namespace {
 
 using ::testing::ElementsAre;
@@ -49,4 +49,4 @@ TEST(FlagfilesFirstTest, FlagsThatOnlyStartLikeFlagfileStayInPlace) {
 }
 
 }  // namespace
-}  // namespace vts::server
+}  // namespace vts

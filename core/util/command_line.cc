@@ -1,10 +1,15 @@
 // File: command_line.cc
-#include "server/command_line.h"
+#include "core/util/command_line.h"
 
 #include <algorithm>
 #include <string_view>
 
-namespace vts::server {
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
+#include "absl/strings/match.h"
+
+namespace vts {
 namespace {
 
 // "--flagfile=x" / "-flagfile=x": 1 argument; "--flagfile x" / "-flagfile x": 2; otherwise 0.
@@ -23,6 +28,20 @@ int FlagfileArguments(std::string_view arg, bool has_next) {
 
 }  // namespace
 
+std::vector<char*> ParseCommandLine(int argc, char** argv, absl::string_view usage) {
+  absl::FlagsUsageConfig config;
+  // A binary's own flags are all those not defined inside abseil: only the files it links define
+  // flags, so this is its main file plus the shared ones (client/channel_credentials.cc's TLS flags).
+  config.contains_help_flags = [](absl::string_view file) {
+    return !absl::StrContains(file, "absl/");
+  };
+  config.contains_helpshort_flags = config.contains_help_flags;
+  absl::SetFlagsUsageConfig(config);
+  absl::SetProgramUsageMessage(usage);
+  std::vector<char*> args = FlagfilesFirst(argc, argv);
+  return absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
+}
+
 std::vector<char*> FlagfilesFirst(int argc, char** argv) {
   std::vector<char*> files, rest;
   int i = 1;
@@ -40,4 +59,4 @@ std::vector<char*> FlagfilesFirst(int argc, char** argv) {
   return out;
 }
 
-}  // namespace vts::server
+}  // namespace vts
