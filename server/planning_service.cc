@@ -143,10 +143,14 @@ void PlanningService::Submit(
 }
 
 // Checks on the gRPC thread, before anything queues.
-absl::Status PlanningService::CheckSessionCall(const std::string& session_id) const {
-  VTS_RETURN_IF_ERROR(CheckReady());
-  if (session_id.empty()) return absl::InvalidArgumentError("session_id: is empty");
-  return wire::CheckNameLength("session_id", session_id);
+bool PlanningService::AdmitSessionCall(const grpc::CallbackServerContext& ctx, Call* call,
+                                       const std::string& session_id) {
+  if (!Admit(ctx, call)) return false;
+  absl::Status st = CheckReady();
+  if (st.ok() && session_id.empty()) st = absl::InvalidArgumentError("session_id: is empty");
+  if (st.ok()) st = wire::CheckNameLength("session_id", session_id);
+  if (!st.ok()) call->Done(st);
+  return st.ok();
 }
 
 grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ctx,
@@ -225,18 +229,18 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
 
 // Observe and ObserveAndPlan: the belief update, the plan when `plan` is given, the safe-retry
 // record, and one commit of it all.
+template <typename Request>
 absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call* call,
-                                          const google::protobuf::Message& request,
-                                          const std::string& session_id,
-                                          std::optional<int> executed_action, bool reobserve,
-                                          std::optional<int> expected_step,
-                                          const v1::Observation& observation_proto,
+                                          const Request& request,
                                           const v1::PlannerSettings* settings,
                                           planner::PlannerWorkspace& ws,
                                           std::chrono::microseconds waited,
                                           google::protobuf::Message* whole_resp,
                                           const ResponseParts& parts) {
-  VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(session_id, call->tenant()));
+  std::optional<int> executed_action, expected_step;
+  if (request.has_executed_action()) executed_action = request.executed_action();
+  if (request.has_expected_step()) expected_step = request.expected_step();
+  VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(request.session_id(), call->tenant()));
   call->set_model(lease->model);
   Session& session = *lease;
   // Nothing changes before the deadline, the settings and the retry record are checked.
@@ -244,7 +248,7 @@ absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call
   // Decoded here, on the lease: the image must have the session's model's shape.
   VTS_ASSIGN_OR_RETURN(
       const Observation observation,
-      wire::ObservationFromProto(observation_proto, session.agent->domain().spec()));
+      wire::ObservationFromProto(request.observation(), session.agent->domain().spec()));
   const uint64_t fingerprint = expected_step.has_value() ? RequestFingerprint(request) : 0;
   if (expected_step.has_value()) {
     VTS_ASSIGN_OR_RETURN(std::optional<std::string> stored,
@@ -259,7 +263,7 @@ absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call
   }
   VTS_ASSIGN_OR_RETURN(
       const std::optional<int> move,
-      ExecutedMove(session.agent->has_observation(), executed_action, reobserve));
+      ExecutedMove(session.agent->has_observation(), executed_action, request.reobserve()));
   std::optional<PlanSetup> setup;
   if (settings != nullptr) {
     VTS_ASSIGN_OR_RETURN(setup,
@@ -282,58 +286,41 @@ absl::Status PlanningService::ObserveWork(grpc::CallbackServerContext* ctx, Call
   return planned;
 }
 
+template <typename Request>
+grpc::ServerUnaryReactor* PlanningService::ObserveCall(const char* rpc,
+                                                       grpc::CallbackServerContext* ctx,
+                                                       const Request* req,
+                                                       google::protobuf::Message* whole_resp,
+                                                       const v1::PlannerSettings* settings,
+                                                       ResponseParts parts) {
+  Call* call = new Call(rpc, req->session_id(), metrics_, options_.log_requests);
+  if (!AdmitSessionCall(*ctx, call, req->session_id())) return call;
+  Submit(call, [this, ctx, call, req, whole_resp, settings, parts = std::move(parts)](
+                   planner::PlannerWorkspace& ws, std::chrono::microseconds waited) {
+    return ObserveWork(ctx, call, *req, settings, ws, waited, whole_resp, parts);
+  });
+  return call;
+}
+
 grpc::ServerUnaryReactor* PlanningService::Observe(grpc::CallbackServerContext* ctx,
                                                    const v1::ObserveRequest* req,
                                                    v1::ObserveResponse* resp) {
-  Call* call = new Call("Observe", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
-    call->Done(st);
-    return call;
-  }
-  Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
-                                            std::chrono::microseconds waited) {
-    std::optional<int> action, expected;
-    if (req->has_executed_action()) action = req->executed_action();
-    if (req->has_expected_step()) expected = req->expected_step();
-    return ObserveWork(ctx, call, *req, req->session_id(), action, req->reobserve(), expected,
-                       req->observation(), nullptr,
-                       ws, waited, resp, {[resp] { return resp; }, nullptr});
-  });
-  return call;
+  return ObserveCall("Observe", ctx, req, resp, nullptr, {[resp] { return resp; }, nullptr});
 }
 
 grpc::ServerUnaryReactor* PlanningService::ObserveAndPlan(grpc::CallbackServerContext* ctx,
                                                           const v1::ObserveAndPlanRequest* req,
                                                           v1::ObserveAndPlanResponse* resp) {
-  Call* call = new Call("ObserveAndPlan", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
-    call->Done(st);
-    return call;
-  }
-  Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
-                                            std::chrono::microseconds waited) {
-    std::optional<int> action, expected;
-    if (req->has_executed_action()) action = req->executed_action();
-    if (req->has_expected_step()) expected = req->expected_step();
-    return ObserveWork(ctx, call, *req, req->session_id(), action, req->reobserve(), expected,
-                       req->observation(), &req->settings(), ws, waited, resp,
-                       {[resp] { return resp->mutable_observe(); },
-                        [resp] { return resp->mutable_plan(); }});
-  });
-  return call;
+  return ObserveCall("ObserveAndPlan", ctx, req, resp, &req->settings(),
+                     {[resp] { return resp->mutable_observe(); },
+                      [resp] { return resp->mutable_plan(); }});
 }
 
 grpc::ServerUnaryReactor* PlanningService::Plan(grpc::CallbackServerContext* ctx,
                                                 const v1::PlanRequest* req,
                                                 v1::PlanResponse* resp) {
   Call* call = new Call("Plan", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
-    call->Done(st);
-    return call;
-  }
+  if (!AdmitSessionCall(*ctx, call, req->session_id())) return call;
   Submit(call, [this, ctx, call, req, resp](planner::PlannerWorkspace& ws,
                                             std::chrono::microseconds waited) -> absl::Status {
     VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(req->session_id(), call->tenant()));
@@ -353,11 +340,7 @@ grpc::ServerUnaryReactor* PlanningService::CloseSession(grpc::CallbackServerCont
                                                         const v1::CloseSessionRequest* req,
                                                         v1::CloseSessionResponse* resp) {
   Call* call = new Call("CloseSession", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
-    call->Done(st);
-    return call;
-  }
+  if (!AdmitSessionCall(*ctx, call, req->session_id())) return call;
   // On a worker: closing waits for a call in flight on the session (memory) or for Redis.
   Submit(call, [this, call, req](planner::PlannerWorkspace&, std::chrono::microseconds) {
     return store_->Close(req->session_id(), call->tenant());
@@ -369,11 +352,7 @@ grpc::ServerUnaryReactor* PlanningService::GetBelief(grpc::CallbackServerContext
                                                      const v1::GetBeliefRequest* req,
                                                      v1::GetBeliefResponse* resp) {
   Call* call = new Call("GetBelief", req->session_id(), metrics_, options_.log_requests);
-  if (!Admit(*ctx, call)) return call;
-  if (absl::Status st = CheckSessionCall(req->session_id()); !st.ok()) {
-    call->Done(st);
-    return call;
-  }
+  if (!AdmitSessionCall(*ctx, call, req->session_id())) return call;
   Submit(call, [this, call, req, resp](planner::PlannerWorkspace&,
                                       std::chrono::microseconds) -> absl::Status {
     VTS_ASSIGN_OR_RETURN(SessionLease lease, store_->Acquire(req->session_id(), call->tenant()));

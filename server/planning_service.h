@@ -99,7 +99,10 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
   void RefreshSessionGauges();
   // False (and the call finished UNAUTHENTICATED) when tokens are required and missing or wrong.
   bool Admit(const grpc::CallbackServerContext& ctx, Call* call);
-  absl::Status CheckSessionCall(const std::string& session_id) const;
+  // Admit plus the gRPC thread's checks of a call on a session (ready, a well-formed session id).
+  // False when the call was finished here with the reason.
+  bool AdmitSessionCall(const grpc::CallbackServerContext& ctx, Call* call,
+                        const std::string& session_id);
   // A fresh agent for a model this replica hosts, as Reset makes it (and as a stored session is
   // rebuilt before its state is restored).
   absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(const std::string& model,
@@ -117,13 +120,17 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
     std::function<v1::ObserveResponse*()> observe;
     std::function<v1::PlanResponse*()> plan;  // null for Observe
   };
-  absl::Status ObserveWork(grpc::CallbackServerContext* ctx, Call* call,
-                           const google::protobuf::Message& request, const std::string& session_id,
-                           std::optional<int> executed_action, bool reobserve,
-                           std::optional<int> expected_step,
-                           const v1::Observation& observation, const v1::PlannerSettings* settings,
-                           planner::PlannerWorkspace& ws, std::chrono::microseconds waited,
-                           google::protobuf::Message* whole_resp, const ResponseParts& parts);
+  // Observe and ObserveAndPlan (Request is either's message: the same observe fields), which
+  // differ only in `settings` (null: no plan) and where they write. ObserveWork runs on a worker.
+  template <typename Request>
+  grpc::ServerUnaryReactor* ObserveCall(const char* rpc, grpc::CallbackServerContext* ctx,
+                                        const Request* req, google::protobuf::Message* whole_resp,
+                                        const v1::PlannerSettings* settings, ResponseParts parts);
+  template <typename Request>
+  absl::Status ObserveWork(grpc::CallbackServerContext* ctx, Call* call, const Request& req,
+                           const v1::PlannerSettings* settings, planner::PlannerWorkspace& ws,
+                           std::chrono::microseconds waited, google::protobuf::Message* whole_resp,
+                           const ResponseParts& parts);
   // Queues `work` (run on a worker, returning the call's final status) or finishes the call with
   // RESOURCE_EXHAUSTED at once.
   void Submit(
