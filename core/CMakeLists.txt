@@ -65,7 +65,7 @@ target_link_libraries(vts_eval
   PRIVATE vts_warnings absl::str_format)
 
 add_library(vts_quick_eval training/quick_eval.cc)
-target_link_libraries(vts_quick_eval PUBLIC vts_models Threads::Threads PRIVATE vts_warnings)
+target_link_libraries(vts_quick_eval PUBLIC vts_models vts_eval Threads::Threads PRIVATE vts_warnings)
 
 add_library(vts_command_line util/command_line.cc)
 target_include_directories(vts_command_line PUBLIC ${PROJECT_SOURCE_DIR})

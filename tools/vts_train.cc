@@ -162,19 +162,19 @@ absl::StatusOr<LightDarkTrainOptions> LightDarkFromFlags() {
 }
 
 absl::Status Evaluate(const std::string& model_path) {
-  QuickEvalOptions eval;
-  eval.episodes = absl::GetFlag(FLAGS_eval_episodes).value_or(eval.episodes);
-  eval.threads = absl::GetFlag(FLAGS_eval_threads);
-  eval.seed = absl::GetFlag(FLAGS_eval_seed);
-  VTS_ASSIGN_OR_RETURN(eval.rule, belief::ParseLikelihoodRule(absl::GetFlag(FLAGS_rule)));
+  QuickEvalOptions options;
+  options.episodes = absl::GetFlag(FLAGS_eval_episodes).value_or(options.episodes);
+  options.threads = absl::GetFlag(FLAGS_eval_threads);
+  options.seed = absl::GetFlag(FLAGS_eval_seed);
+  VTS_ASSIGN_OR_RETURN(options.rule, belief::ParseLikelihoodRule(absl::GetFlag(FLAGS_rule)));
   VTS_ASSIGN_OR_RETURN(auto model, models::LoadObservationModel(model_path, "floor"));
-  VTS_ASSIGN_OR_RETURN(const QuickEvalResult r, RunQuickEval(model, eval));
+  VTS_ASSIGN_OR_RETURN(const eval::Summary r, RunQuickEval(model, options));
   std::printf(
       "eval model=%s rule=%s episodes=%d success=%.3f (%d) steps(success)=%.1f reward=%.1f "
       "decision_ms mean=%.2f p50=%.2f particle_dist=%.3f\n",
-      model_path.c_str(), std::string(belief::LikelihoodRuleName(eval.rule)).c_str(), r.episodes,
-      r.success_rate, r.successes, r.mean_steps_success, r.mean_reward, r.mean_decision_ms,
-      r.p50_decision_ms, r.mean_particle_distance);
+      model_path.c_str(), std::string(belief::LikelihoodRuleName(options.rule)).c_str(), r.episodes,
+      r.success_rate, r.successes, r.steps.mean, r.reward_all.mean, r.plan_ms_all.mean,
+      r.plan_ms_p50, r.particle_dist_all.mean);
   return absl::OkStatus();
 }
 

@@ -22,7 +22,11 @@ EpisodeSeeds SeedsForEpisode(uint64_t seed, int episode) {
 
 absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controller& controller,
                                          uint64_t seed, int episode, EpisodeTrace* trace) {
-  const EpisodeSeeds seeds = SeedsForEpisode(seed, episode);
+  return RunEpisode(domain, controller, SeedsForEpisode(seed, episode), episode, trace);
+}
+
+absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controller& controller,
+                                         EpisodeSeeds seeds, int episode, EpisodeTrace* trace) {
   Environment env(domain);
   Observation observation = env.Reset(seeds.environment);
   VTS_RETURN_IF_ERROR(controller.Reset(seeds.agent));

@@ -45,5 +45,9 @@ struct EpisodeResult {
 // `trace` may be null; when set, beliefs are fetched from the controller every step.
 absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controller& controller,
                                          uint64_t seed, int episode, EpisodeTrace* trace = nullptr);
+// The same with the seeds given (the trainer's quick evaluation derives its own).
+absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controller& controller,
+                                         EpisodeSeeds seeds, int episode,
+                                         EpisodeTrace* trace = nullptr);
 
 }  // namespace vts::eval

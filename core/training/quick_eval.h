@@ -1,8 +1,9 @@
 // File: quick_eval.h
 // RunQuickEval: seeded Floor Positioning episodes with the real Agent (filter + PFT-DPW) on a given
-// observation model, for judging a trained bundle from the trainer, the tests and benchmarks
-// without the full evaluation tool (core/eval). Episode e uses seed (seed, e) for the environment
-// and the agent, so results are reproducible and independent of the thread split. Torch-free.
+// observation model, for judging a trained bundle from the trainer, the tests and benchmarks. The
+// episodes are core/eval's (RunEpisode with a LocalController, summarized by Summarize); only
+// their seeds are the trainer's own: episode e uses (seed, e), so results are reproducible and
+// independent of the thread split. Torch-free.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/belief/likelihood_rule.h"
+#include "core/eval/report.h"
 #include "core/models/observation_model.h"
 
 namespace vts::training {
@@ -22,17 +24,7 @@ struct QuickEvalOptions {
   int threads = 1;  // episodes run in parallel on this many threads (timings then overlap)
 };
 
-struct QuickEvalResult {
-  int episodes = 0, successes = 0;
-  double success_rate = 0;
-  double mean_steps_success = 0;    // over successful episodes
-  double mean_reward = 0;           // environment reward, over all episodes
-  double mean_decision_ms = 0;      // Plan + Observe (filter) per step
-  double p50_decision_ms = 0;
-  double mean_particle_distance = 0;  // ‖mean belief − true state‖ per step
-};
-
-absl::StatusOr<QuickEvalResult> RunQuickEval(std::shared_ptr<const models::ObservationModel> model,
-                                             const QuickEvalOptions& options);
+absl::StatusOr<eval::Summary> RunQuickEval(std::shared_ptr<const models::ObservationModel> model,
+                                           const QuickEvalOptions& options);
 
 }  // namespace vts::training

@@ -31,7 +31,7 @@ int FlagfileArguments(std::string_view arg, bool has_next) {
 std::vector<char*> ParseCommandLine(int argc, char** argv, absl::string_view usage) {
   absl::FlagsUsageConfig config;
   // A binary's own flags are all those not defined inside abseil: only the files it links define
-  // flags, so this is its main file plus the shared ones (client/channel_credentials.cc's TLS flags).
+  // flags, so these are its main file's and the shared ones (client/channel_credentials.cc's).
   config.contains_help_flags = [](absl::string_view file) {
     return !absl::StrContains(file, "absl/");
   };
