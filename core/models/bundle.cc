@@ -207,6 +207,23 @@ absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& exp
   return bundle;
 }
 
+absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, const char* key,
+                                            size_t min_size) {
+  const nlohmann::json* list = architecture.contains(key) ? &architecture[key] : nullptr;
+  if (list == nullptr || !list->is_array() || list->size() < min_size) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("architecture.", key, " must list ", min_size, " or more widths"));
+  }
+  std::vector<int> widths;
+  for (const nlohmann::json& x : *list) {
+    if (!x.is_number_integer() || x.get<int>() <= 0 || x.get<int>() > 65536) {
+      return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " has a bad width"));
+    }
+    widths.push_back(x.get<int>());
+  }
+  return widths;
+}
+
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir) {
   std::error_code ec;
   if (!fs::is_directory(models_dir, ec)) {

@@ -52,6 +52,12 @@ absl::Status WriteBundle(const std::string& dir, nlohmann::json manifest, const 
 // match the manifest's tensor list (names or shapes) or `expected_domain` (if not empty) differs.
 absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& expected_domain = "");
 
+// The concrete models' reading of their architecture: the list of layer widths `key` of the
+// manifest's "architecture" object, at least `min_size` of them, each in [1, 65536];
+// INVALID_ARGUMENT naming the key otherwise.
+absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, const char* key,
+                                            size_t min_size);
+
 // Summary of one bundle found under a models directory.
 struct BundleInfo {
   std::string name;     // "<name>/<version>", relative to the models directory

@@ -12,20 +12,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-absl::StatusOr<std::vector<int>> IntList(const Json& j, const char* key, size_t min_size) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].size() < min_size) {
-    return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " must list widths"));
-  }
-  std::vector<int> v;
-  for (const Json& x : j[key]) {
-    if (!x.is_number_integer() || x.get<int>() <= 0 || x.get<int>() > 65536) {
-      return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " has a bad width"));
-    }
-    v.push_back(x.get<int>());
-  }
-  return v;
-}
-
 using Lists = std::vector<std::pair<const char*, std::vector<int> LightDarkArchitecture::*>>;
 const Lists& ListMembers() {
   static const Lists kLists = {
@@ -118,7 +104,7 @@ absl::StatusOr<LightDarkArchitecture> LightDarkArchitecture::FromJson(const Json
   }
   LightDarkArchitecture a;
   for (const auto& [key, member] : ListMembers()) {
-    auto v = IntList(j, key, 1);
+    auto v = ReadWidths(j, key, 1);
     if (!v.ok()) return v.status();
     a.*member = *v;
   }

@@ -26,20 +26,6 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-absl::StatusOr<std::vector<int>> IntList(const Json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].size() < 2) {
-    return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " must list ≥ 2 widths"));
-  }
-  std::vector<int> v;
-  for (const Json& x : j[key]) {
-    if (!x.is_number_integer() || x.get<int>() <= 0 || x.get<int>() > 65536) {
-      return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " has a bad width"));
-    }
-    v.push_back(x.get<int>());
-  }
-  return v;
-}
-
 template <int N>
 absl::Status ReadVector(const Json& j, const char* key, Eigen::Matrix<float, N, 1>& out) {
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != N) {
@@ -128,7 +114,7 @@ absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
            {"z_obs", &FloorArchitecture::z_obs}, {"z_joint", &FloorArchitecture::z_joint},
            {"p_obs", &FloorArchitecture::p_obs}, {"p_joint", &FloorArchitecture::p_joint},
            {"g_enc", &FloorArchitecture::g_enc}, {"g_dec", &FloorArchitecture::g_dec}}) {
-    auto v = IntList(j, key);
+    auto v = ReadWidths(j, key, 2);
     if (!v.ok()) return v.status();
     a.*member = *v;
   }
