@@ -41,6 +41,15 @@ ParticleSet CorridorRoot() {
   return root;
 }
 
+// 100 equally weighted particles drawn from Floor Positioning's prior (seed 9).
+ParticleSet FloorRoot(const domain::FloorPositioning& floor) {
+  Rng init(9);
+  ParticleSet root;
+  floor.SampleInitialStates(init, 100, root.states);
+  root.weights.setConstant(100, 0.01f);
+  return root;
+}
+
 TEST(PftDpwTest, PicksTheKnownBestActionOnATinyDomain) {
   Corridor corridor;
   CorridorModel model;
@@ -66,10 +75,7 @@ TEST(PftDpwTest, SameSeedSamePlanOnFloorPositioning) {
   domain::FloorPositioning floor;
   models::FloorOracleModel oracle;
   PftDpwPlanner planner(floor, oracle, PlannerOptions{});
-  Rng init(9);
-  ParticleSet root;
-  floor.SampleInitialStates(init, 100, root.states);
-  root.weights.setConstant(100, 0.01f);
+  const ParticleSet root = FloorRoot(floor);
   PlannerWorkspace ws1, ws2;
   Rng a(42), b(42);
   auto r1 = planner.Plan(root, a, StopCondition(), ws1);
@@ -91,10 +97,7 @@ TEST(PftDpwTest, NoAllocationPerSimulation) {
   PlannerOptions options;
   options.max_queries = 400;
   PftDpwPlanner planner(floor, oracle, options);
-  Rng init(9);
-  ParticleSet root;
-  floor.SampleInitialStates(init, 100, root.states);
-  root.weights.setConstant(100, 0.01f);
+  const ParticleSet root = FloorRoot(floor);
   PlannerWorkspace ws;
   Rng rng(3);
   ASSERT_THAT(planner.Plan(root, rng, StopCondition(), ws), IsOk());  // warms the workspace
@@ -115,10 +118,7 @@ TEST(PftDpwTest, TimeBudgetCutsTheSearchShort) {
   options.max_queries = PlannerOptions::kMaxQueries;
   options.time_budget = std::chrono::microseconds(2000);
   PftDpwPlanner planner(floor, oracle, options);
-  Rng init(9);
-  ParticleSet root;
-  floor.SampleInitialStates(init, 100, root.states);
-  root.weights.setConstant(100, 0.01f);
+  const ParticleSet root = FloorRoot(floor);
   PlannerWorkspace ws;
   Rng rng(3);
   auto r = planner.Plan(root, rng, StopCondition(), ws);
