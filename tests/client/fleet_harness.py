@@ -22,20 +22,15 @@ import json
 import os
 import re
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 import urllib.request
 
-
-def fail(message):
-    print("FAIL:", message, flush=True)
-    sys.exit(1)
+from harness_common import TIMEOUT_SCALE, fail, free_port
 
 
-TIMEOUT_SCALE = float(os.environ.get("VTS_TIMEOUT_SCALE", "1"))
 EPISODES = 24  # per run, all concurrent: one session each
 SEED = 17
 
@@ -49,22 +44,6 @@ def bounded_wait(predicate, what, timeout_s, alive=None, poll_s=0.05):
         if time.monotonic() > give_up:
             fail(f"timed out after {timeout_s} s waiting for {what}")
         time.sleep(poll_s)
-
-
-def run(cmd, timeout=120):
-    print("+", " ".join(cmd), flush=True)
-    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                          timeout=timeout * TIMEOUT_SCALE)
-    if done.returncode != 0:
-        print(done.stdout, flush=True)
-        fail(f"{os.path.basename(cmd[0])} exited {done.returncode}")
-    return done.stdout
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class Process:

@@ -18,30 +18,24 @@ import tempfile
 import time
 import urllib.request
 
-
-def fail(message):
-    print("FAIL:", message)
-    sys.exit(1)
+from harness_common import TIMEOUT_SCALE, fail, free_port
 
 
-# Sanitizer builds run several times slower (scripts/sanitize.sh sets the scale).
-TIMEOUT_SCALE = float(os.environ.get("VTS_TIMEOUT_SCALE", "1"))
-
-
-def run(cmd, timeout=120, cwd=None):
+def run_rc(cmd, timeout=120, cwd=None):
+    """Runs cmd, returns (exit code, output) without failing on a non-zero exit."""
     print("+", " ".join(cmd), flush=True)
     done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=timeout * TIMEOUT_SCALE, cwd=cwd)
     print(done.stdout, flush=True)
-    if done.returncode != 0:
-        fail(f"{cmd[0]} exited {done.returncode}")
-    return done.stdout
+    return done.returncode, done.stdout
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def run(cmd, timeout=120, cwd=None):
+    """Runs cmd and fails the scenario unless it exits 0; returns its output."""
+    rc, output = run_rc(cmd, timeout, cwd)
+    if rc != 0:
+        fail(f"{cmd[0]} exited {rc}")
+    return output
 
 
 class Server:
@@ -127,15 +121,6 @@ def scenario_client(args, workdir):
         if render:
             compare_pictures(client_render, eval_render, remote["per_episode"][0]["steps"])
     server.stop()
-
-
-def run_rc(cmd, timeout=120):
-    """Runs cmd, returns (exit code, output) without failing on a non-zero exit."""
-    print("+", " ".join(cmd), flush=True)
-    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                          timeout=timeout * TIMEOUT_SCALE)
-    print(done.stdout, flush=True)
-    return done.returncode, done.stdout
 
 
 def png_size(path):
