@@ -26,9 +26,9 @@ mkdir -p "$out/raw"
 
 case_flags() {
   case "$1" in
-    floor) echo "--domain floor --model models/floor/v1" ;;
-    lightdark) echo "--domain lightdark --model models/lightdark/v3" ;;
-    traps) echo "--domain lightdark --model models/lightdark/v3 --spurious_traps" ;;
+    floor) echo "--domain floor --model_dir models/floor/v1" ;;
+    lightdark) echo "--domain lightdark --model_dir models/lightdark/v3" ;;
+    traps) echo "--domain lightdark --model_dir models/lightdark/v3 --spurious_traps" ;;
     *) echo "unknown case '$1' (floor, lightdark, traps)" >&2; exit 2 ;;
   esac
 }

@@ -8,7 +8,7 @@ add_executable(vts-localization vts_localization.cc)
 target_link_libraries(vts-localization PRIVATE vts_core vts_models vts_warnings vts_command_line)
 
 add_executable(vts-curves vts_curves.cc)
-target_link_libraries(vts-curves PRIVATE vts_warnings absl::flags absl::flags_parse absl::strings
+target_link_libraries(vts-curves PRIVATE vts_warnings vts_command_line absl::strings
                       absl::str_format absl::status opencv_core opencv_imgproc opencv_imgcodecs)
 
 if(TARGET vts_training)

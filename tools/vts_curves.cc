@@ -17,13 +17,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/status/status.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "core/util/command_line.h"
 
 ABSL_FLAG(std::string, table, "", "tab-separated table with a header row");
 ABSL_FLAG(std::string, x, "budget_ms", "column on the x axis (log scale)");
@@ -182,8 +181,8 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Draws anytime curves from a tab-separated table into a PNG.");
-  absl::ParseCommandLine(argc, argv);
+  vts::ParseCommandLine(argc, argv,
+                        "Draws anytime curves from a tab-separated table into a PNG.");
   const absl::Status status = Run();
   if (!status.ok()) {
     std::fprintf(stderr, "vts-curves: %s\n", status.ToString().c_str());

@@ -38,7 +38,7 @@ set(vts_help_specs
     $<TARGET_FILE:vts-eval>=model_dir,planner $<TARGET_FILE:vts-localization>=model_dir
     $<TARGET_FILE:vts-server>=listen,models $<TARGET_FILE:vts-client>=server,model,tls_ca_file
     $<TARGET_FILE:vts-loadgen>=server,model,tls_ca_file $<TARGET_FILE:vts-health>=service,tls_ca_file
-    $<TARGET_FILE:vts-world>=domain)
+    $<TARGET_FILE:vts-world>=domain $<TARGET_FILE:vts-curves>=table)
 if(TARGET vts-train)
   list(APPEND vts_help_specs $<TARGET_FILE:vts-train>=model_dir,eval_only)
 endif()
