@@ -2,7 +2,8 @@
 // Inference cost of the learned Light-Dark model (the shipped bundle, or $VTS_LD_MODEL): Encode of
 // one 32×32 image (conv encoder + Z's observation branch), Density for 100 particles, Generate (G
 // imagines a feature, then Z's branch), Propose of 30 particles, and one whole planning decision
-// (PFT-DPW, 100 queries, 100 particles) from a belief after one real observation.
+// (PFT-DPW, 100 queries, 100 particles) from a belief after one real observation, on 1 and 2
+// search threads.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -86,6 +87,7 @@ void BM_PlanningDecision(benchmark::State& state) {
   auto domain = std::make_shared<const domain::LightDark>();
   auto options = agent::TunedAgentOptions(Loaded().agent_defaults, "lightdark bench");
   if (!options.ok()) std::abort();
+  options->planner.threads = static_cast<int>(state.range(0));
   auto agent = agent::Agent::Create(domain, Model(), *options);
   if (!agent.ok()) std::abort();
   Rng rng(1);
@@ -97,7 +99,8 @@ void BM_PlanningDecision(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
 }
-BENCHMARK(BM_PlanningDecision)->Unit(benchmark::kMillisecond);
+// Arg: search threads. Wall time, since a second thread shortens the decision, not its CPU time.
+BENCHMARK(BM_PlanningDecision)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vts::models
