@@ -43,6 +43,7 @@ add_library(vts_models
   models/mlp.cc
   models/mlp_floor_model.cc
   models/model_loader.cc
+  models/model_repository.cc
 )
 target_link_libraries(vts_models
   PUBLIC vts_core nlohmann_json::nlohmann_json absl::status absl::statusor absl::strings

@@ -1,7 +1,8 @@
 // File: main.cc
 // vts-server: hosts planning sessions over gRPC. Flags → ServiceOptions; starts the server with
-// health (NOT_SERVING) and optional reflection, loads and warms every model, turns SERVING, and on
-// SIGTERM/SIGINT drains: NOT_SERVING, no new sessions, but every other call is still served for
+// health (NOT_SERVING) and optional reflection, loads and warms every model, turns SERVING. SIGHUP
+// (and every --model_poll_s) looks at the model repository again; SIGHUP also reloads the tokens
+// file. SIGTERM/SIGINT drains: NOT_SERVING, no new sessions, but every other call is still served for
 // --lame_duck_s (so that proxies' health checks and balancing clients' health watches move traffic
 // away before the listener closes); with the in-memory store, live sessions keep being served for
 // up to --drain_sessions_s more (until the last one closes or expires, or a second signal); then
@@ -25,6 +26,7 @@
 #include "server/grpc_server.h"
 #include "server/log.h"
 #include "server/metrics_http.h"
+#include "server/periodic_task.h"
 #include "server/planning_service.h"
 #include "server/redis_session_store.h"
 
@@ -33,6 +35,16 @@ ABSL_FLAG(std::string, models, "models", "models directory (models/<name>/<versi
 ABSL_FLAG(bool, require_models, false,
           "refuse to start unless a learned bundle loads from --models and none fails (a missing "
           "or empty directory is fatal instead of serving the oracles alone)");
+ABSL_FLAG(std::string, model_policy, "all",
+          "which versions of each model to serve: all, latest (the highest v<N> of each name) or "
+          "specific (--model_versions); <name>/latest always names the highest version served");
+ABSL_FLAG(std::string, model_versions, "",
+          "with --model_policy specific: the versions to serve, e.g. floor/v1,lightdark/v3");
+ABSL_FLAG(std::string, model_allow, "",
+          "comma-separated model names (e.g. floor,lightdark) the repository may serve; empty: all");
+ABSL_FLAG(double, model_poll_s, 0,
+          "look at --models again every this many seconds and load new versions, retire removed "
+          "ones (0: only on SIGHUP)");
 ABSL_FLAG(std::string, metrics_address, "",
           "host:port of the Prometheus /metrics endpoint, independent of --listen (port 0: any free "
           "one; empty: off)");
@@ -64,7 +76,7 @@ ABSL_FLAG(std::string, tls_client_ca_file, "",
           "refused in the handshake)");
 ABSL_FLAG(std::string, auth_tokens_file, "",
           "file of `token tenant` lines; set: every RPC but health needs `authorization: Bearer "
-          "<token>` (reloaded on SIGHUP)");
+          "<token>` (reloaded on SIGHUP, as the models are)");
 ABSL_FLAG(std::string, session_store, "memory",
           "where sessions live: 'memory' (this process) or redis://HOST:PORT[/DB], shared by "
           "replicas so that any of them serves any session");
@@ -155,6 +167,14 @@ absl::Status Run() {
         "--max_sessions_per_tenant must be >= 0 and needs --auth_tokens_file (tenants come from "
         "its tokens)");
   }
+  const std::string models_dir = absl::GetFlag(FLAGS_models);
+  absl::StatusOr<vts::models::RepositoryPolicy> policy = vts::models::RepositoryPolicy::Parse(
+      absl::GetFlag(FLAGS_model_policy), absl::GetFlag(FLAGS_model_versions),
+      absl::GetFlag(FLAGS_model_allow));
+  if (!policy.ok()) return policy.status();
+  if (absl::GetFlag(FLAGS_model_poll_s) < 0) {
+    return absl::InvalidArgumentError("--model_poll_s must be >= 0 (0: reload on SIGHUP only)");
+  }
   if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
     return absl::InvalidArgumentError(
         "--max_sessions, --workers and --queue_capacity must be >= 1");
@@ -216,12 +236,16 @@ absl::Status Run() {
   }
 
   const auto load_start = std::chrono::steady_clock::now();
-  if (absl::Status st = service->LoadModels(ListModelSources(absl::GetFlag(FLAGS_models)));
-      !st.ok()) {
+  if (absl::Status st = service->LoadModels(ListModelSources(models_dir, *policy)); !st.ok()) {
     running->server->Shutdown();
-    return absl::Status(st.code(), absl::StrCat("--models '", absl::GetFlag(FLAGS_models), "': ",
-                                                st.message()));
+    return absl::Status(st.code(), absl::StrCat("--models '", models_dir, "': ", st.message()));
   }
+  // Hot reload: new versions are loaded and warmed on this task's thread while every model goes
+  // on serving; SIGHUP runs it at once.
+  PeriodicTask model_reload;
+  model_reload.Start(FlagMs(absl::GetFlag(FLAGS_model_poll_s)), [&] {
+    service->ReloadModels(ListModelSources(models_dir, *policy));
+  });
   // Health follows the session store: NOT_SERVING while it cannot be reached, SERVING again by
   // itself when it is back.
   std::atomic<bool> stopping{false};
@@ -251,6 +275,7 @@ absl::Status Run() {
   sigaddset(&wait_signals, SIGHUP);
   int signal_number = 0;
   while (sigwait(&wait_signals, &signal_number) == 0 && signal_number == SIGHUP) {
+    model_reload.RunNow();
     if (tokens == nullptr) continue;
     if (absl::Status st = tokens->Reload(); !st.ok()) {
       LogLine(LogLevel::kError,
@@ -261,6 +286,7 @@ absl::Status Run() {
     }
   }
   Log("draining", absl::StrCat("signal ", signal_number));
+  model_reload.Stop();
   stopping = true;
   store_watch.join();
   running->SetServing(false);

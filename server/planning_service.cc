@@ -27,12 +27,16 @@ PlanningService::PlanningService(ServiceOptions options)
     : PlanningService(options, nullptr) {}
 
 PlanningService::PlanningService(ServiceOptions options, StoreFactory make_store)
-    : options_(options), pool_(options.workers, options.queue_capacity) {
+    : options_(options),
+      registry_(options.idle_timeout),
+      pool_(options.workers, options.queue_capacity) {
   SessionAgentFactory make_agent = [this](const std::string& model,
                                           const v1::PlannerSettings& settings,
                                           const v1::FilterSettings& filter,
-                                          const domain::TaskOverrides& task) {
-    return MakeAgent(model, settings, filter, task, 0);
+                                          const domain::TaskOverrides& task)
+      -> absl::StatusOr<std::unique_ptr<agent::Agent>> {
+    VTS_ASSIGN_OR_RETURN(std::shared_ptr<const ModelEntry> entry, registry_.FindForSession(model));
+    return MakeAgent(*entry, settings, filter, task, 0);
   };
   store_ = make_store ? make_store(std::move(make_agent))
                       : std::make_unique<MemorySessionStore>(options.max_sessions,
@@ -54,29 +58,24 @@ void PlanningService::RefreshSessionGauges() {
 }
 
 absl::Status PlanningService::LoadModels(const std::vector<ModelSource>& sources) {
-  int learned = 0;
-  for (const ModelSource& source : sources) {
-    absl::StatusOr<ModelEntry> entry = LoadAndWarm(source);
-    if (!entry.ok()) {
-      absl::Status error(entry.status().code(),
-                         absl::StrCat("model '", source.name, "': ", entry.status().message()));
-      LogLine(LogLevel::kError,
-              {{"event", "model_failed"}, {"model", source.name}, {"detail", error.ToString()}});
-      if (options_.require_models) return error;
-      registry_.AddFailed({source.name, source.domain, std::move(error)});
-      continue;
-    }
-    LogLine(LogLevel::kInfo, {{"event", "model_loaded"}, {"model", source.name},
-                              {"domain", source.domain}});
-    learned += entry->model->specs().learned;
-    registry_.Add(std::move(*entry));
-  }
-  if (options_.require_models && learned == 0) {
+  const ModelRegistry::LoadReport report = registry_.Load(sources, /*retire_missing=*/false);
+  if (options_.require_models && !report.first_error.ok()) return report.first_error;
+  if (options_.require_models && report.learned_serving == 0) {
     return absl::FailedPreconditionError(
         "--require_models: no learned model bundle loaded, only the analytic oracles");
   }
   ready_.store(true, std::memory_order_release);
   return absl::OkStatus();
+}
+
+void PlanningService::ReloadModels(const std::vector<ModelSource>& sources) {
+  const ModelRegistry::LoadReport report = registry_.Load(sources, /*retire_missing=*/true);
+  if (report.loaded + report.failed + report.retired + report.dropped == 0) return;
+  LogLine(LogLevel::kInfo,
+          {{"event", "models_reloaded"},
+           {"detail", absl::StrCat(report.loaded, " loaded, ", report.failed, " failed, ",
+                                   report.retired, " retired, ", report.dropped, " dropped; ",
+                                   report.learned_serving, " learned models take sessions")}});
 }
 
 bool PlanningService::Admit(const grpc::CallbackServerContext& ctx, Call* call) {
@@ -98,18 +97,12 @@ absl::Status PlanningService::CheckReady() const {
 }
 
 absl::StatusOr<std::unique_ptr<agent::Agent>> PlanningService::MakeAgent(
-    const std::string& model, const v1::PlannerSettings& settings,
+    const ModelEntry& entry, const v1::PlannerSettings& settings,
     const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) const {
-  absl::StatusOr<const ModelEntry*> entry = registry_.Find(model);
-  if (!entry.ok()) {
-    // A stored session of a model this replica does not host: another replica may.
-    return absl::UnavailableError(
-        absl::StrCat("this replica does not host model '", model, "'"));
-  }
   VTS_ASSIGN_OR_RETURN(agent::AgentOptions options,
-                       wire::ApplySettings(settings, filter, BaseOptions(**entry)));
+                       wire::ApplySettings(settings, filter, BaseOptions(entry)));
   VTS_RETURN_IF_ERROR(CheckSearchThreads(options.planner));
-  return MakeSessionAgent(**entry, task, options, seed);
+  return MakeSessionAgent(entry, task, options, seed);
 }
 
 agent::AgentOptions PlanningService::BaseOptions(const ModelEntry& entry) const {
@@ -161,10 +154,11 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
   absl::Status st = CheckReady();
   if (st.ok()) st = wire::CheckNameLength("model", req->model());
   if (st.ok()) st = wire::CheckNameLength("session_id", req->session_id());
-  absl::StatusOr<const ModelEntry*> entry = absl::UnknownError("");
+  // Resolved here ("<name>/latest" to a version): the session keeps this model object.
+  absl::StatusOr<std::shared_ptr<const ModelEntry>> entry = absl::UnknownError("");
   absl::StatusOr<domain::TaskOverrides> task = absl::UnknownError("");
-  if (st.ok()) st = (entry = registry_.Find(req->model())).status();
-  if (st.ok()) call->set_model(req->model());
+  if (st.ok()) st = (entry = registry_.FindForNewSession(req->model())).status();
+  if (st.ok()) call->set_model((*entry)->name);
   if (st.ok()) {
     absl::StatusOr<agent::AgentOptions> options =
         wire::ApplySettings(req->settings(), req->filter(), BaseOptions(**entry));
@@ -181,17 +175,16 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
     call->Done(st);
     return call;
   }
-  Submit(call, [this, ctx, call, req, resp, restart, task = *task](
+  Submit(call, [this, ctx, call, req, resp, restart, task = *task, entry = *entry](
                    planner::PlannerWorkspace&, std::chrono::microseconds) -> absl::Status {
-    VTS_ASSIGN_OR_RETURN(
-        std::unique_ptr<agent::Agent> agent,
-        MakeAgent(req->model(), req->settings(), req->filter(), task, req->seed()));
+    VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
+                         MakeAgent(*entry, req->settings(), req->filter(), task, req->seed()));
     const std::string& tenant = call->tenant();
     std::optional<SessionLease> lease;
     if (restart) {
       VTS_ASSIGN_OR_RETURN(lease, store_->Acquire(req->session_id(), tenant));
       Session& session = **lease;
-      session.model = req->model();
+      session.model = entry->name;
       session.task = task;
       session.agent = std::move(agent);
       session.last_call.reset();
@@ -199,7 +192,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
     } else {
       Session session;
       session.tenant = tenant;
-      session.model = req->model();
+      session.model = entry->name;
       session.task = task;
       session.agent = std::move(agent);
       VTS_ASSIGN_OR_RETURN(lease, store_->Create(std::move(session), call->tenant_cap()));
@@ -369,7 +362,9 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
   if (!Admit(*ctx, call)) return call;
   absl::Status st = CheckReady();
   if (st.ok()) {
-    for (const auto& [name, entry] : registry_.entries()) {
+    const RegistryListing listing = registry_.List();
+    std::map<std::string, const ModelEntry*> by_name;
+    const auto add = [resp](const std::string& name, const ModelEntry& entry) {
       const domain::DomainSpec& spec = entry.default_domain->spec();
       v1::ModelInfo* info = resp->add_models();
       info->set_name(name);
@@ -381,8 +376,17 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
       info->set_image_height(spec.image_height);
       info->set_image_width(spec.image_width);
       info->set_image_channels(spec.image_channels);
+      return info;
+    };
+    for (const RegistryListing::Served& served : listing.served) {
+      add(served.entry->name, *served.entry)->set_retired(served.retired);
+      by_name[served.entry->name] = served.entry.get();
     }
-    for (const auto& [name, failed] : registry_.failed()) {
+    for (const auto& [alias, target] : listing.aliases) {
+      add(alias, *by_name.at(target))->set_alias_of(target);
+    }
+    for (const FailedModel& failed : listing.failed) {
+      const std::string& name = failed.name;
       v1::ModelInfo* info = resp->add_models();
       info->set_name(name);
       info->set_domain(failed.domain);

@@ -60,6 +60,9 @@ class PlanningService final : public v1::PlannerService::CallbackService {
   // UNAVAILABLE. A source that fails is logged as an error and listed with it by ListModels
   // (fatal with require_models). Call once.
   absl::Status LoadModels(const std::vector<ModelSource>& sources);
+  // A later look at the repository (hot reload): loads what is new, retires what is gone
+  // (ModelRegistry::Load). Sessions go on being served meanwhile; failures are logged and listed.
+  void ReloadModels(const std::vector<ModelSource>& sources);
   bool ready() const { return ready_.load(std::memory_order_acquire); }
   // New sessions are refused (UNAVAILABLE) from now on; existing ones keep being served.
   void StartDraining() { draining_ = true; }
@@ -103,9 +106,9 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
   // False when the call was finished here with the reason.
   bool AdmitSessionCall(const grpc::CallbackServerContext& ctx, Call* call,
                         const std::string& session_id);
-  // A fresh agent for a model this replica hosts, as Reset makes it (and as a stored session is
-  // rebuilt before its state is restored).
-  absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(const std::string& model,
+  // A fresh agent on `entry`, as Reset makes it (and as a stored session is rebuilt before its
+  // state is restored).
+  absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(const ModelEntry& entry,
                                                           const v1::PlannerSettings& settings,
                                                           const v1::FilterSettings& filter,
                                                           const domain::TaskOverrides& task,
@@ -140,7 +143,7 @@ using StoreFactory = std::function<std::unique_ptr<SessionStore>(SessionAgentFac
   ServiceOptions options_;
   ServiceMetrics metrics_;
   std::mutex gauges_mutex_;  // outlives store_, whose expiry thread refreshes the gauges
-  ModelRegistry registry_;  // immutable once ready_
+  ModelRegistry registry_;
   std::unique_ptr<SessionStore> store_;
   WorkerPool pool_;
   std::atomic<bool> ready_{false};

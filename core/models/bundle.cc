@@ -230,9 +230,12 @@ absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_di
     return absl::NotFoundError(absl::StrCat("models directory ", models_dir, " not found"));
   }
   std::vector<BundleInfo> found;
+  // A folder named .something is being written (a version copied in before its rename).
+  const auto hidden = [](const fs::path& p) { return p.filename().string().rfind('.', 0) == 0; };
   for (const auto& name : fs::directory_iterator(models_dir, ec)) {
-    if (!name.is_directory()) continue;
+    if (!name.is_directory() || hidden(name.path())) continue;
     for (const auto& version : fs::directory_iterator(name.path(), ec)) {
+      if (hidden(version.path())) continue;
       std::ifstream in(version.path() / kManifestFile);
       if (!in) continue;
       const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);

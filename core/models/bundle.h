@@ -68,7 +68,8 @@ struct BundleInfo {
 
 // Lists models_dir/<name>/<version>/manifest.json entries, sorted by name. A manifest that does not
 // parse is listed all the same (domain empty), so that loading it fails loudly instead of the
-// bundle silently not existing. NOT_FOUND if models_dir is missing.
+// bundle silently not existing. Folders whose name starts with '.' are skipped (a version being
+// copied in). NOT_FOUND if models_dir is missing.
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir);
 
 }  // namespace vts::models

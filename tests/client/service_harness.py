@@ -386,6 +386,100 @@ def scenario_bad_mount(args, workdir):
     print("bad mounts refused with --require_models; a broken bundle logged and listed")
 
 
+def scenario_hot_reload(args, workdir):
+    """The model repository changes under a running server: a version copied in is loaded,
+    warmed and listed (and becomes floor/latest) while a session on another version goes on
+    planning; a removed version refuses new sessions while the live one finishes; SIGHUP reloads
+    without polling. Every wait polls ListModels, bounded."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    models = os.path.join(workdir, "models")
+    shutil.copytree(os.path.join(args.models, "floor", "v1"), os.path.join(models, "floor", "v1"))
+
+    def add_version(version):
+        # Copied under a dot name (not listed) and renamed: the server never sees half a bundle.
+        staging = os.path.join(models, "floor", "." + version)
+        shutil.copytree(os.path.join(args.models, "floor", "v1"), staging)
+        os.rename(staging, os.path.join(models, "floor", version))
+
+    def listed(stub):
+        return {m.name: m for m in stub.ListModels(planner_pb2.ListModelsRequest(), timeout=10).models}
+
+    def wait_for(stub, what, condition, on_each=lambda: None):
+        give_up = time.monotonic() + 60 * TIMEOUT_SCALE
+        while True:
+            models_now = listed(stub)
+            if condition(models_now):
+                return models_now
+            if time.monotonic() > give_up:
+                fail(f"ListModels never showed {what}: {sorted(models_now)}")
+            on_each()
+            time.sleep(0.05)
+
+    observation = planner_pb2.Observation(
+        vector=planner_pb2.FloatVector(values=[0.7, 0.25, 0.7, 0.25]))
+    server = Server(args, workdir, "--models", models, "--model_poll_s", "0.2",
+                    "--log_requests=false")
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    first = listed(stub)
+    if first.get("floor/latest") is None or first["floor/latest"].alias_of != "floor/v1":
+        fail(f"floor/latest should resolve to floor/v1 at start: {first}")
+    live = stub.Reset(planner_pb2.ResetRequest(model="floor/latest", seed=3), timeout=30)
+    if live.model != "floor/v1":
+        fail(f"a session on floor/latest should run on floor/v1, got {live.model}")
+    steps = [0]
+
+    def plan_live():
+        request = planner_pb2.ObserveAndPlanRequest(session_id=live.session_id,
+                                                    observation=observation)
+        if steps[0] > 0:
+            request.executed_action = 0
+        stub.ObserveAndPlan(request, timeout=30)
+        steps[0] += 1
+
+    plan_live()
+    add_version("v2")
+    now = wait_for(stub, "floor/v2", lambda m: "floor/v2" in m and not m["floor/v2"].error,
+                   on_each=plan_live)
+    if now["floor/latest"].alias_of != "floor/v2" or not now["floor/v2"].learned:
+        fail(f"after adding floor/v2, floor/latest should give it: {now}")
+    on_v2 = stub.Reset(planner_pb2.ResetRequest(model="floor/v2", seed=1), timeout=30)
+    on_latest = stub.Reset(planner_pb2.ResetRequest(model="floor/latest", seed=1), timeout=30)
+    if on_v2.model != "floor/v2" or on_latest.model != "floor/v2":
+        fail(f"new sessions: floor/v2 gave {on_v2.model}, floor/latest gave {on_latest.model}")
+    plan_live()
+
+    shutil.rmtree(os.path.join(models, "floor", "v1"))
+    wait_for(stub, "floor/v1 retired", lambda m: "floor/v1" in m and m["floor/v1"].retired)
+    try:
+        stub.Reset(planner_pb2.ResetRequest(model="floor/v1", seed=1), timeout=30)
+        fail("a new session was created on the removed floor/v1")
+    except grpc.RpcError as e:
+        if e.code() != grpc.StatusCode.FAILED_PRECONDITION or "floor/v1" not in e.details():
+            fail(f"Reset on the removed floor/v1: expected FAILED_PRECONDITION naming it, got "
+                 f"{e.code()} {e.details()}")
+    for _ in range(3):  # the live session on floor/v1 finishes its episode
+        plan_live()
+    stub.CloseSession(planner_pb2.CloseSessionRequest(session_id=live.session_id), timeout=30)
+    print(f"hot reload: floor/v2 added and floor/v1 retired while a session planned {steps[0]} "
+          "steps on floor/v1")
+    records = log_records(server.stop())
+    for event, model in [("model_loaded", "floor/v2"), ("model_retired", "floor/v1")]:
+        if not any(r.get("event") == event and r.get("model") == model for r in records):
+            fail(f"no {event} log line for {model}")
+
+    # Without polling, SIGHUP looks at the repository.
+    server = Server(args, workdir, "--models", models, "--log_requests=false")
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    add_version("v3")
+    server.proc.send_signal(signal.SIGHUP)
+    now = wait_for(stub, "floor/v3 after SIGHUP", lambda m: "floor/v3" in m)
+    if now["floor/latest"].alias_of != "floor/v3":
+        fail(f"after SIGHUP floor/latest should give floor/v3: {now}")
+    server.stop()
+    print("SIGHUP: floor/v3 loaded without polling")
+
+
 def http_exchange(port, request_bytes, host="127.0.0.2"):
     """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
     reply = b""
@@ -627,7 +721,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
                                              "metrics_port", "hostile", "config", "tls", "auth",
-                                             "bad_mount"])
+                                             "bad_mount", "hot_reload"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:

@@ -4,6 +4,7 @@
 vts_add_test(planning_service_test LIBS vts_server)
 vts_add_test(planning_service_limits_test LIBS vts_server)
 vts_add_test(session_ops_test LIBS vts_server)
+vts_add_test(model_registry_test LIBS vts_server)
 vts_add_test(log_test LIBS vts_server)
 vts_add_test(auth_test LIBS vts_server)
 vts_add_test(metrics_http_test LIBS vts_server)

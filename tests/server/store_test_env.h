@@ -15,16 +15,13 @@
 namespace vts::server::testing {
 
 // Every entry of `models_dir` (plus the oracles), loaded once per process.
-inline const ModelRegistry& TestRegistry(const std::string& models_dir = "") {
+inline ModelRegistry& TestRegistry(const std::string& models_dir = "") {
   static std::map<std::string, std::unique_ptr<ModelRegistry>> registries;
   std::unique_ptr<ModelRegistry>& registry = registries[models_dir];
   if (registry == nullptr) {
     registry = std::make_unique<ModelRegistry>();
-    for (const ModelSource& source : ListModelSources(models_dir)) {
-      absl::StatusOr<ModelEntry> entry = LoadAndWarm(source);
-      EXPECT_TRUE(entry.ok()) << source.name << ": " << entry.status();
-      if (entry.ok()) registry->Add(std::move(*entry));
-    }
+    const ModelRegistry::LoadReport report = registry->Load(ListModelSources(models_dir), false);
+    EXPECT_TRUE(report.first_error.ok()) << report.first_error;
   }
   return *registry;
 }
@@ -33,7 +30,8 @@ inline SessionAgentFactory TestAgentFactory(const std::string& models_dir = "") 
   return [models_dir](const std::string& model, const v1::PlannerSettings& settings,
                       const v1::FilterSettings& filter, const domain::TaskOverrides& task)
              -> absl::StatusOr<std::unique_ptr<agent::Agent>> {
-    absl::StatusOr<const ModelEntry*> entry = TestRegistry(models_dir).Find(model);
+    absl::StatusOr<std::shared_ptr<const ModelEntry>> entry =
+        TestRegistry(models_dir).FindForSession(model);
     if (!entry.ok()) return absl::UnavailableError("no such model in the test registry");
     absl::StatusOr<agent::AgentOptions> options =
         wire::ApplySettings(settings, filter, (*entry)->defaults);

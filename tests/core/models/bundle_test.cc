@@ -171,6 +171,33 @@ TEST_F(BundleTest, ListsBundles) {
   EXPECT_THAT(ListModels((root_ / "missing").string()), StatusIs(absl::StatusCode::kNotFound));
 }
 
+// A version being copied in under a dot name is not a version yet; nor is a dot-named model.
+TEST_F(BundleTest, SkipsFoldersWhoseNameStartsWithADot) {
+  fs::copy(dir_, root_ / "floor" / ".v2");
+  fs::create_directories(root_ / ".trash");
+  fs::copy(dir_, root_ / ".trash" / "v1");
+  auto list = ListModels(root_.string());
+  ASSERT_THAT(list, IsOk());
+  ASSERT_EQ(list->size(), 1u);
+  EXPECT_EQ((*list)[0].name, "floor/v1");
+}
+
+// The manifest's agent_defaults reach the loaded model untouched; an oracle and a bundle
+// without the section give null.
+TEST_F(BundleTest, LoadModelCarriesTheManifestsAgentDefaults) {
+  auto none = LoadModel(dir_, "floor");
+  ASSERT_THAT(none, IsOk());
+  EXPECT_TRUE(none->agent_defaults.is_null());
+  const nlohmann::json defaults = {{"planner", {{"max_backup", 0.5}}}};
+  EditManifest([&](nlohmann::json& m) { m[kAgentDefaultsKey] = defaults; });
+  auto with = LoadModel(dir_, "floor");
+  ASSERT_THAT(with, IsOk());
+  EXPECT_EQ(with->agent_defaults, defaults);
+  auto oracle = LoadModel("oracle", "floor");
+  ASSERT_THAT(oracle, IsOk());
+  EXPECT_TRUE(oracle->agent_defaults.is_null());
+}
+
 // A broken manifest is listed (so that loading reports it) rather than silently skipped.
 TEST_F(BundleTest, ListsABundleWhoseManifestDoesNotParse) {
   fs::create_directories(root_ / "floor" / "v2");
