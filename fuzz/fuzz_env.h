@@ -30,26 +30,33 @@ namespace vts::fuzz {
 
 // Every model vts-server would serve from the repository's models/ (VTS_SOURCE_DIR is the source
 // tree, set by fuzz/CMakeLists.txt).
-inline const server::ModelRegistry& Registry() {
-  static const server::ModelRegistry* registry = [] {
+inline server::ModelRegistry& Registry() {
+  static server::ModelRegistry* registry = [] {
     // Parse errors are the fuzzer's daily bread; protobuf need not log each one.
     google::protobuf::SetLogHandler(nullptr);
     auto* r = new server::ModelRegistry();
-    for (const server::ModelSource& source : server::ListModelSources(VTS_SOURCE_DIR "/models")) {
-      absl::StatusOr<server::ModelEntry> entry = server::LoadAndWarm(source);
-      if (!entry.ok()) Fail(absl::StrCat("model ", source.name, ": ", entry.status().ToString()));
-      r->Add(std::move(*entry));
-    }
+    const server::ModelRegistry::LoadReport report =
+        r->Load(server::ListModelSources(VTS_SOURCE_DIR "/models"), /*retire_missing=*/false);
+    if (!report.first_error.ok()) Fail(report.first_error.ToString());
     return r;
   }();
   return *registry;
+}
+
+// Every model the registry serves.
+inline std::vector<std::shared_ptr<const server::ModelEntry>> HostedModels() {
+  std::vector<std::shared_ptr<const server::ModelEntry>> hosted;
+  for (const server::RegistryListing::Served& served : Registry().List().served) {
+    hosted.push_back(served.entry);
+  }
+  return hosted;
 }
 
 // As PlanningService::MakeAgent: UNAVAILABLE for a model this process does not host.
 inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
     const std::string& model, const v1::PlannerSettings& settings,
     const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) {
-  absl::StatusOr<const server::ModelEntry*> entry = Registry().Find(model);
+  absl::StatusOr<std::shared_ptr<const server::ModelEntry>> entry = Registry().FindForSession(model);
   if (!entry.ok()) return absl::UnavailableError("this process does not host the model");
   absl::StatusOr<agent::AgentOptions> options =
       wire::ApplySettings(settings, filter, (*entry)->defaults);

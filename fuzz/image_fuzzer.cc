@@ -73,7 +73,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                                         v1::Image::JPEG,
                                                         static_cast<v1::Image::Encoding>(7)};
   const v1::Image::Encoding encoding = kEncodings[control & 3];
-  for (const auto& [name, entry] : Registry().entries()) {
+  for (const std::shared_ptr<const server::ModelEntry>& hosted : HostedModels()) {
+    const server::ModelEntry& entry = *hosted;
     const domain::DomainSpec& spec = entry.default_domain->spec();
     v1::Observation proto;
     v1::Image* image = proto.mutable_image();

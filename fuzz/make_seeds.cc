@@ -82,8 +82,8 @@ void RequestSeeds(const fs::path& dir) {
   reset.set_session_id("s-0123456789abcdef0123456789abcdef");
   Write(dir, "reset-settings-task", Tagged(0, reset));
 
-  const domain::Domain& floor = *Registry().Find("floor/oracle").value()->default_domain;
-  const domain::Domain& lightdark = *Registry().Find("lightdark/v3").value()->default_domain;
+  const domain::Domain& floor = *Registry().FindForSession("floor/oracle").value()->default_domain;
+  const domain::Domain& lightdark = *Registry().FindForSession("lightdark/v3").value()->default_domain;
   v1::ObserveRequest observe;
   observe.set_session_id("s-1");
   *observe.mutable_observation() = ObservationProto(Sensed(floor, 1), v1::Image::RAW_RGB8);
@@ -131,7 +131,7 @@ void RequestSeeds(const fs::path& dir) {
 }
 
 void ImageSeeds(const fs::path& dir) {
-  const domain::Domain& lightdark = *Registry().Find("lightdark/v3").value()->default_domain;
+  const domain::Domain& lightdark = *Registry().FindForSession("lightdark/v3").value()->default_domain;
   const Observation o = Sensed(lightdark, 4);
   const std::string raw(o.pixels.begin(), o.pixels.end());
   Write(dir, "raw", std::string(1, '\0') + raw);
@@ -150,7 +150,7 @@ void ImageSeeds(const fs::path& dir) {
 
 void SessionSeeds(const fs::path& dir) {
   for (const char* model : {"floor/oracle", "floor/v1", "lightdark/v3"}) {
-    const domain::Domain& domain = *Registry().Find(model).value()->default_domain;
+    const domain::Domain& domain = *Registry().FindForSession(model).value()->default_domain;
     const bool image = domain.spec().image_height > 0;
     std::string input;
     v1::ResetRequest reset;

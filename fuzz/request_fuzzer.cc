@@ -66,7 +66,8 @@ void CheckReset(const v1::ResetRequest& req) {
     wire::TaskToProto(*again, &rewritten);
     if (rewritten.SerializeAsString() != written.SerializeAsString()) Fail("task round trip");
   }
-  for (const auto& [name, entry] : Registry().entries()) {
+  for (const std::shared_ptr<const server::ModelEntry>& hosted : HostedModels()) {
+    const server::ModelEntry& entry = *hosted;
     absl::StatusOr<agent::AgentOptions> options = wire::ApplySettings(
         req.settings(), req.filter(), entry.defaults);
     CheckInvalid(options.status(), "ApplySettings");
@@ -90,7 +91,8 @@ void CheckReset(const v1::ResetRequest& req) {
 
 // As the worker converts an observation against the session's model, for every hosted shape.
 void CheckObservation(const v1::Observation& proto) {
-  for (const auto& [name, entry] : Registry().entries()) {
+  for (const std::shared_ptr<const server::ModelEntry>& hosted : HostedModels()) {
+    const server::ModelEntry& entry = *hosted;
     const domain::DomainSpec& spec = entry.default_domain->spec();
     absl::StatusOr<Observation> o = wire::ObservationFromProto(proto, spec);
     CheckInvalid(o.status(), "ObservationFromProto");
@@ -148,7 +150,8 @@ void CheckObserveRequest(const Request& req) {
 
 void CheckPlanSettings(const v1::PlannerSettings& settings) {
   if (!wire::HasSettings(settings)) return;
-  for (const auto& [name, entry] : Registry().entries()) {
+  for (const std::shared_ptr<const server::ModelEntry>& hosted : HostedModels()) {
+    const server::ModelEntry& entry = *hosted;
     CheckPlannerSettings(settings, entry.defaults.planner);
   }
 }

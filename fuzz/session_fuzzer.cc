@@ -93,7 +93,8 @@ void Driver::CheckSession(const Session& session, const char* where) {
 absl::Status Driver::Reset(v1::ResetRequest req, const std::string& tenant) {
   VTS_RETURN_IF_ERROR(wire::CheckNameLength("model", req.model()));
   VTS_RETURN_IF_ERROR(wire::CheckNameLength("session_id", req.session_id()));
-  VTS_ASSIGN_OR_RETURN(const server::ModelEntry* entry, Registry().Find(req.model()));
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const server::ModelEntry> entry,
+                       Registry().FindForNewSession(req.model()));
   VTS_RETURN_IF_ERROR(wire::ApplySettings(req.settings(), req.filter(), entry->defaults).status());
   VTS_ASSIGN_OR_RETURN(const domain::TaskOverrides task, wire::TaskFromProto(req.task(), "task"));
   const bool restart = !req.session_id().empty();
