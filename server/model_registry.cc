@@ -64,7 +64,7 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir,
   }
   for (const auto& [name, error] : selection.errors) {
     sources.push_back({name, "", "", error.ToString(),
-                       [error]() -> absl::StatusOr<models::LoadedModel> { return error; }});
+                       [error = error]() -> absl::StatusOr<models::LoadedModel> { return error; }});
   }
   std::sort(sources.begin() + oracles, sources.end(),
             [](const ModelSource& a, const ModelSource& b) { return a.name < b.name; });

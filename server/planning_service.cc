@@ -175,7 +175,7 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
     call->Done(st);
     return call;
   }
-  Submit(call, [this, ctx, call, req, resp, restart, task = *task, entry = *entry](
+  Submit(call, [this, call, req, resp, restart, task = *task, entry = *entry](
                    planner::PlannerWorkspace&, std::chrono::microseconds) -> absl::Status {
     VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
                          MakeAgent(*entry, req->settings(), req->filter(), task, req->seed()));
