@@ -65,5 +65,5 @@ HEALTHCHECK --interval=10s --timeout=5s --start-period=60s --retries=3 \
   CMD ["/usr/local/bin/vts-health", "--server", "127.0.0.1:50051", "--timeout_s", "3"]
 ENTRYPOINT ["/usr/local/bin/vts-server"]
 CMD ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--require_models", \
-     "--metrics_address", "0.0.0.0:9464", \
+     "--model_poll_s", "30", "--metrics_address", "0.0.0.0:9464", \
      "--workers", "2", "--max_sessions", "1000", "--drain_timeout_s", "10"]

@@ -17,10 +17,12 @@ x-replica: &replica
   # the other replicas do. --lame_duck_s 2: after SIGTERM a replica reports NOT_SERVING but keeps
   # serving for 2 s, so HAProxy's checks (0.7 s to notice) move traffic away before it stops
   # taking calls. --max_sessions is the cap of the whole fleet.
+  # --model_poll_s 30: a version copied into the models mount (under a .name, then renamed) is
+  # loaded, warmed and listed within 30 s, a removed one retires (docs/operations.md, Hot reload).
   # --require_models: a replica whose models mount is missing or broken exits (and restarts)
   # instead of passing its health check with the oracles alone.
   command: ["--listen", "0.0.0.0:50051", "--models", "/opt/vts/models", "--require_models",
-            "--metrics_address", "0.0.0.0:9464",
+            "--model_poll_s", "30", "--metrics_address", "0.0.0.0:9464",
             "--session_store", "redis://redis:6379", "--workers", "2", "--max_sessions", "1000",
             "--idle_timeout_s", "600", "--drain_sessions_s", "0", "--lame_duck_s", "2",
             "--drain_timeout_s", "10"]
