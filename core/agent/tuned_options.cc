@@ -55,6 +55,7 @@ const Fields<belief::FilterOptions>& FilterFields() {
       {"proposal_fraction", Field(&F::proposal_fraction)},
       {"proposal_decay", Field(&F::proposal_decay)},
       {"min_proposals", Field(&F::min_proposals)},
+      {"hold_goal_particles", Field(&F::hold_goal_particles)},
   };
   return *fields;
 }

@@ -12,7 +12,7 @@
 // planner: max_queries, exploration, action_widening_k, action_widening_alpha,
 //          observation_widening_k, observation_widening_alpha, particles_per_node, max_depth,
 //          max_backup; filter: num_particles, resample_every, proposal_fraction, proposal_decay,
-//          min_proposals.
+//          min_proposals, hold_goal_particles.
 #pragma once
 
 #include <string>

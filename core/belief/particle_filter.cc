@@ -29,6 +29,10 @@ absl::Status FilterOptions::Validate() const {
                                                    "; must be in [0, num_particles = ",
                                                    num_particles, "]"));
   }
+  if (hold_goal_particles != 0 && hold_goal_particles != 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "filter hold_goal_particles is ", hold_goal_particles, "; must be 0 or 1"));
+  }
   return absl::OkStatus();
 }
 
@@ -82,14 +86,20 @@ bool ParticleFilter::Predict(int action, ParticleBelief& belief) const {
   domain::TransitionOutcome outcome;
   StateMatrix moved;
   domain_.Transition(belief.particles.states, action, moved, outcome);
-  belief.particles.states = std::move(moved);
-  ++belief.step;
   Eigen::VectorXf& w = belief.particles.weights;
   float alive = 0.0f;
   for (int i = 0; i < w.size(); ++i) {
-    if (outcome.terminal[i]) w[i] = 0.0f;
+    if (outcome.terminal[i]) {
+      if (options_.hold_goal_particles == 1) {
+        moved.row(i) = belief.particles.states.row(i);
+      } else {
+        w[i] = 0.0f;
+      }
+    }
     alive += w[i];
   }
+  belief.particles.states = std::move(moved);
+  ++belief.step;
   if (alive <= 0.0f) {
     belief.particles.SetUniformWeights();
     return false;

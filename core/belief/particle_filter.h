@@ -26,6 +26,12 @@ struct FilterOptions {
   // With deterministic dynamics a resampled belief that collapsed onto a wrong state never
   // recovers; a few fresh particles from P(o) give the next observation something to pick.
   int min_proposals = 0;
+  // What Predict does with a particle whose move reaches the goal while the real episode goes on:
+  // 0 drops it (weight 0, the spec's reading: the truth did not reach the goal); 1 holds it where
+  // it was, weight kept. With a learned Z whose belief runs a step ahead of the truth, dropping
+  // removes the right floor's particles on the goal's doorstep and leaves the wrong floor's
+  // (docs/learned-models.md, "Trap entries"); floor/v2's manifest sets 1.
+  int hold_goal_particles = 0;
   LikelihoodRule likelihood_rule = LikelihoodRule::kDensityRatio;
 
   absl::Status Validate() const;
@@ -51,8 +57,9 @@ class ParticleFilter {
   void ResampleIfDue(const Features& features, Rng& rng, ParticleBelief& belief) const;
 
   // Transition of every particle by `action`; advances the step counter. Particles that reached
-  // a terminal (goal) state get weight 0: the episode going on contradicts them. Returns false,
-  // leaving the weights uniform, when no particle is left.
+  // a terminal (goal) state get weight 0: the episode going on contradicts them (with
+  // hold_goal_particles they stay where they were instead). Returns false, leaving the weights
+  // uniform, when no particle is left.
   bool Predict(int action, ParticleBelief& belief) const;
 
   // Replaces every particle with a draw from P(o) (uniform weights): the recovery when the belief

@@ -143,6 +143,25 @@ TEST_F(ParticleFilterTest, PredictDropsParticlesThatReachedTheGoal) {
   EXPECT_FLOAT_EQ(b.particles.weights[0], 0.5f);
 }
 
+TEST_F(ParticleFilterTest, HoldGoalParticlesKeepsThemWhereTheyWere) {
+  FilterOptions options;
+  options.hold_goal_particles = 1;
+  const ParticleFilter filter(floor_, oracle_, options);
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.states << 1.97f, 0.3f, 1.0f, 0.3f;  // the first one enters the goal (2, 0.25)
+  b.particles.weights << 0.75f, 0.25f;
+  EXPECT_TRUE(filter.Predict(0, b));  // east
+  EXPECT_FLOAT_EQ(b.particles.states(0, 0), 1.97f);  // held, weight kept
+  EXPECT_FLOAT_EQ(b.particles.weights[0], 0.75f);
+  EXPECT_FLOAT_EQ(b.particles.states(1, 0), 1.05f);  // moved as before
+  EXPECT_EQ(b.step, 1);
+  // Even when every particle reaches the goal, the belief is not depleted.
+  b.particles.states << 1.97f, 0.3f, 1.97f, 0.25f;
+  EXPECT_TRUE(filter.Predict(0, b));
+  EXPECT_FLOAT_EQ(b.particles.states(1, 0), 1.97f);
+}
+
 TEST_F(ParticleFilterTest, ReseedDrawsEveryParticleFromTheProposer) {
   Rng rng(8);
   ParticleBelief b = filter_.Initialize(rng);
@@ -161,6 +180,10 @@ TEST(FilterOptionsTest, Validate) {
   o = FilterOptions{};
   o.proposal_fraction = 1.5;
   EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument));
+  o = FilterOptions{};
+  o.hold_goal_particles = 2;
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                     ::testing::HasSubstr("hold_goal_particles")));
 }
 
 }  // namespace
