@@ -68,6 +68,9 @@ class FloorPositioning final : public Domain {
   static std::array<float, 4> WallDistances(double x, double y);
   // True on the 0.1-high bands next to a wall, the only places where the floors differ.
   static bool InWallBand(float y);
+  // True where the sensor reads the same on both floors: off the wall bands and strictly between
+  // the side walls (on x = 0 or 2 the middle wall is not seen, so the floors differ there).
+  static bool FloorsLookAlike(float x, float y) { return x > 0.0f && x < kWidth && !InWallBand(y); }
   static bool IsUpperFloor(float y) { return y >= kMiddleWall; }
   // True when the straight move (x, y) → (nx, ny) is blocked: it leaves the box, or it crosses
   // y = 0.5 or a short wall's x (with y or ny strictly inside that wall's band), where "crosses"

@@ -69,7 +69,17 @@ absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const st
   return absl::OkStatus();
 }
 
+using domain::FloorPositioning;
+
+float SeenY(bool fold, float x, float y) { return fold ? FoldedFloorY(x, y) : y; }
+
 }  // namespace
+
+float FoldedFloorY(float x, float y) {
+  return FloorPositioning::FloorsLookAlike(x, y) && FloorPositioning::IsUpperFloor(y)
+             ? y - FloorPositioning::kMiddleWall
+             : y;
+}
 
 FloorArchitecture FloorArchitecture::WithHiddenWidth(int width) {
   FloorArchitecture a;
@@ -101,7 +111,7 @@ Json FloorArchitecture::ToJson() const {
               {"p_obs", p_obs},                 {"p_joint", p_joint}, {"g_enc", g_enc},
               {"g_dec", g_dec},                 {"latent_dim", latent_dim},
               {"noise_dim", noise_dim},         {"hidden_activation", "relu"},
-              {"g_activation", "leaky_relu_0.2"}};
+              {"g_activation", "leaky_relu_0.2"}, {"fold_floors", fold_floors}};
 }
 
 absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
@@ -124,6 +134,12 @@ absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
   }
   a.latent_dim = j["latent_dim"].get<int>();
   a.noise_dim = j["noise_dim"].get<int>();
+  if (j.contains("fold_floors")) {
+    if (!j["fold_floors"].is_boolean()) {
+      return absl::InvalidArgumentError("manifest architecture.fold_floors must be true or false");
+    }
+    a.fold_floors = j["fold_floors"].get<bool>();
+  }
   if (absl::Status s = a.Validate(); !s.ok()) return s;
   return a;
 }
@@ -236,7 +252,7 @@ void MlpFloorModel::Density(const Features& features, const StateMatrix& states,
   int unique = 0;
   for (int i = 0; i < n; ++i) {
     uint32_t bx, by;
-    const float x = states(i, 0), y = states(i, 1);
+    const float x = states(i, 0), y = SeenY(arch_.fold_floors, x, states(i, 1));
     std::memcpy(&bx, &x, 4);
     std::memcpy(&by, &y, 4);
     const uint64_t key = (static_cast<uint64_t>(bx) << 32) | by;
@@ -270,13 +286,19 @@ void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatr
   const float* y = p_joint_.Forward(
       FillEmbeddingWithNoise(e, e_dim, arch_.noise_dim, n, rng, s.input), width, n, s.mlp);
   const int stride = p_joint_.output_stride();
-  using domain::FloorPositioning;
   for (int i = 0; i < n; ++i) {
     const float* r = y + static_cast<size_t>(i) * stride;
-    out(i, 0) = std::clamp(r[0] * norm_.state_scale[0] + norm_.state_mean[0], 0.0f,
-                           FloorPositioning::kWidth);
-    out(i, 1) = std::clamp(r[1] * norm_.state_scale[1] + norm_.state_mean[1], 0.0f,
-                           FloorPositioning::kHeight);
+    const float px = std::clamp(r[0] * norm_.state_scale[0] + norm_.state_mean[0], 0.0f,
+                                FloorPositioning::kWidth);
+    float py = std::clamp(r[1] * norm_.state_scale[1] + norm_.state_mean[1], 0.0f,
+                          FloorPositioning::kHeight);
+    // Where the floors look alike the posterior is the same on both: every other proposal goes
+    // to the upper floor (stratified, so n proposals split as evenly as they can).
+    if (arch_.fold_floors && FloorPositioning::FloorsLookAlike(px, py)) {
+      py = FoldedFloorY(px, py) + (i % 2 == 1 ? FloorPositioning::kMiddleWall : 0.0f);
+    }
+    out(i, 0) = px;
+    out(i, 1) = py;
   }
 }
 
@@ -285,7 +307,8 @@ void MlpFloorModel::Generate(StateRow state, Rng& rng, Features& out) const {
   const int width = 2 + arch_.latent_dim;
   if (s.input.size() < static_cast<size_t>(width)) s.input.resize(width);
   s.input[0] = (state[0] - norm_.state_mean[0]) / norm_.state_scale[0];
-  s.input[1] = (state[1] - norm_.state_mean[1]) / norm_.state_scale[1];
+  s.input[1] = (SeenY(arch_.fold_floors, state[0], state[1]) - norm_.state_mean[1]) /
+               norm_.state_scale[1];
   for (int k = 0; k < arch_.latent_dim; ++k) s.input[2 + k] = static_cast<float>(rng.Normal());
   const float* mean = g_dec_.Forward(s.input.data(), width, 1, s.mlp);
   float o_norm[4];

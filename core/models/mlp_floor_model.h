@@ -31,6 +31,14 @@ struct FloorArchitecture {
   std::vector<int> g_dec{66, 256, 256, 256, 256, 4};
   int latent_dim = 64;
   int noise_dim = 64;
+  // Outside the wall bands the sensor reads the same on both floors, but a learned Z and P need
+  // not: v1's Z prefers the upper floor there by about one logit per observation, which the
+  // density-ratio filter accumulates into a confident wrong floor, and its P puts every proposal
+  // on one floor (docs/learned-models.md, "Trap entries"). With fold_floors (manifest key, default
+  // false) Z and G see such a state on the lower floor, and P's proposals there alternate floors.
+  // An inference-time setting: vts-train writes false, and floor/v2 is floor/v1's weights with it
+  // set (the lower floor's half of v1's Z then scores both floors).
+  bool fold_floors = false;
 
   // Every hidden width replaced by `width` (small nets for tests and speed experiments).
   static FloorArchitecture WithHiddenWidth(int width);
@@ -41,6 +49,10 @@ struct FloorArchitecture {
   // Names and [out, in] shapes of the tensors inference needs, in the bundle's naming.
   std::vector<std::pair<std::string, std::vector<int64_t>>> InferenceTensors() const;
 };
+
+// The y that Z and G see under fold_floors: a state where the floors look alike
+// (FloorPositioning::FloorsLookAlike) moved from the upper floor to the lower; else y.
+float FoldedFloorY(float x, float y);
 
 // x_normalized = (x − mean) / scale, for states and observations.
 struct FloorNormalization {

@@ -46,7 +46,17 @@ TEST(TunedAgentOptionsTest, ShippedFloorAndOraclesKeepTheSpecsMeanBackup) {
     EXPECT_EQ(tuned->filter.min_proposals, 0);
     EXPECT_EQ(tuned->planner.max_queries, 100);
     EXPECT_EQ(tuned->planner.exploration, 10.0);
+    EXPECT_EQ(tuned->filter.hold_goal_particles, 0);
   }
+}
+
+TEST(TunedAgentOptionsTest, ShippedFloorV2HoldsGoalParticlesAndIsOtherwiseThePapers) {
+  absl::StatusOr<AgentOptions> tuned = TunedAgentOptions(ShippedDefaults("floor/v2"), "v2");
+  ASSERT_TRUE(tuned.ok()) << tuned.status();
+  EXPECT_EQ(tuned->filter.hold_goal_particles, 1);
+  EXPECT_EQ(tuned->planner.max_backup, 0.0);
+  EXPECT_EQ(tuned->filter.min_proposals, 0);
+  EXPECT_EQ(tuned->planner.max_queries, 100);
 }
 
 TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
@@ -58,7 +68,7 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
         {"max_backup", 0.5}}},
       {"filter",
        {{"num_particles", 60}, {"resample_every", 2}, {"proposal_fraction", 0.25},
-        {"proposal_decay", 0.5}, {"min_proposals", 1}}}};
+        {"proposal_decay", 0.5}, {"min_proposals", 1}, {"hold_goal_particles", 1}}}};
   absl::StatusOr<AgentOptions> o = TunedAgentOptions(defaults, "b");
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->planner.max_queries, 7);
@@ -75,6 +85,7 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
   EXPECT_EQ(o->filter.proposal_fraction, 0.25);
   EXPECT_EQ(o->filter.proposal_decay, 0.5);
   EXPECT_EQ(o->filter.min_proposals, 1);
+  EXPECT_EQ(o->filter.hold_goal_particles, 1);
 }
 
 TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {

@@ -1,6 +1,6 @@
 // Tests for MlpFloorModel: output shapes and ranges on a small synthetic bundle, thread safety of
-// concurrent const calls, and the shipped default bundle (models/floor/v1) loading and reaching a
-// solid success rate on a small seeded evaluation.
+// concurrent const calls, folding the floors, the shipped bundle models/floor/v1 loading and
+// reaching a solid success rate on a small seeded evaluation, and floor/v2 folding v1's weights.
 #include "core/models/mlp_floor_model.h"
 
 #include <thread>
@@ -20,10 +20,14 @@ namespace {
 using ::vts::testing::IsOk;
 using ::vts::testing::StatusIs;
 
-std::unique_ptr<MlpFloorModel> TestModel() {
-  const FloorArchitecture arch = testing::TestArchitecture();
+// `state_mean_y`: where P's proposals centre (the default 0.5 puts them in the wall bands).
+std::unique_ptr<MlpFloorModel> TestModel(bool fold_floors = false, float state_mean_y = 0.5f) {
+  FloorArchitecture arch = testing::TestArchitecture();
+  arch.fold_floors = fold_floors;
+  nlohmann::json manifest = testing::TestManifest(arch);
+  manifest["normalization"]["state_mean"][1] = state_mean_y;
   auto model = MlpFloorModel::FromBundle(
-      Bundle{"mem", testing::TestManifest(arch), testing::TestTensors(arch)});
+      Bundle{"mem", manifest, testing::TestTensors(arch)});
   EXPECT_THAT(model, IsOk());
   return std::move(*model);
 }
@@ -80,6 +84,88 @@ TEST(MlpFloorModelTest, DuplicateStatesScoreLikeSingleOnes) {
   }
 }
 
+// Look-alike states (off the wall bands, between the side walls) and their mirror on the other
+// floor: (x, y − 0.5) and (x, y).
+StateMatrix LookAlikePairs() {
+  StateMatrix states(8, 2);
+  for (int i = 0; i < 4; ++i) {
+    states.row(2 * i + 1) << 0.3f + 0.4f * i, 0.65f + 0.07f * i;
+    states.row(2 * i) << states(2 * i + 1, 0), states(2 * i + 1, 1) - 0.5f;
+  }
+  return states;
+}
+
+TEST(MlpFloorModelTest, FoldedFloorsScoreLookAlikeStatesAlike) {
+  Observation o;
+  o.values = {0.7f, 0.2f, 1.3f, 0.3f};
+  const StateMatrix pairs = LookAlikePairs();
+  Eigen::VectorXf folded, plain;
+  auto model = TestModel(/*fold_floors=*/true);
+  model->Density(*model->Encode(o), pairs, folded);
+  auto unfolded = TestModel();
+  unfolded->Density(*unfolded->Encode(o), pairs, plain);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(folded[2 * i], folded[2 * i + 1]) << i;
+    EXPECT_NE(plain[2 * i], plain[2 * i + 1]) << i;  // the weights alone do not make them equal
+    EXPECT_EQ(folded[2 * i], plain[2 * i]) << i;     // the lower floor is scored as before
+  }
+  // In the wall bands, and on the side walls, the floors look different: no folding there.
+  StateMatrix apart(4, 2);
+  apart << 0.7f, 0.05f, 0.7f, 0.55f, 0.0f, 0.2f, 0.0f, 0.7f;
+  model->Density(*model->Encode(o), apart, folded);
+  unfolded->Density(*unfolded->Encode(o), apart, plain);
+  EXPECT_EQ(folded, plain);
+}
+
+TEST(MlpFloorModelTest, FoldedFloorsImagineLookAlikeStatesAlike) {
+  auto model = TestModel(/*fold_floors=*/true);
+  const StateMatrix pairs = LookAlikePairs();
+  for (int i = 0; i < 4; ++i) {
+    Rng a(5), b(5);
+    Features lower, upper;
+    model->Generate(pairs.row(2 * i), a, lower);
+    model->Generate(pairs.row(2 * i + 1), b, upper);
+    EXPECT_EQ(lower, upper) << i;
+  }
+}
+
+TEST(MlpFloorModelTest, FoldedFloorsProposeOnBothFloors) {
+  Observation o;
+  o.values = {0.7f, 0.2f, 1.3f, 0.3f};
+  auto model = TestModel(/*fold_floors=*/true, /*state_mean_y=*/0.25f);
+  auto unfolded = TestModel(/*fold_floors=*/false, /*state_mean_y=*/0.25f);
+  Rng a(3), b(3);
+  StateMatrix folded, plain;
+  model->Propose(*model->Encode(o), 200, a, folded);
+  unfolded->Propose(*unfolded->Encode(o), 200, b, plain);
+  int look_alike = 0;
+  for (int i = 0; i < 200; ++i) {
+    const float x = plain(i, 0), y = plain(i, 1);
+    EXPECT_EQ(folded(i, 0), x);
+    if (x > 0.0f && x < 2.0f && !domain::FloorPositioning::InWallBand(y)) {
+      ++look_alike;
+      // Same place within the floor; the floor alternates with the proposal's index.
+      EXPECT_FLOAT_EQ(folded(i, 1), (y >= 0.5f ? y - 0.5f : y) + (i % 2 == 1 ? 0.5f : 0.0f)) << i;
+    } else {
+      EXPECT_EQ(folded(i, 1), y) << i;
+    }
+  }
+  EXPECT_GT(look_alike, 0);
+}
+
+TEST(MlpFloorModelTest, FoldFloorsIsReadFromTheManifest) {
+  FloorArchitecture arch = testing::TestArchitecture();
+  nlohmann::json j = arch.ToJson();
+  EXPECT_FALSE(FloorArchitecture::FromJson(j)->fold_floors);
+  j.erase("fold_floors");  // manifests written before the key existed (floor/v1)
+  EXPECT_FALSE(FloorArchitecture::FromJson(j)->fold_floors);
+  arch.fold_floors = true;
+  EXPECT_TRUE(FloorArchitecture::FromJson(arch.ToJson())->fold_floors);
+  j["fold_floors"] = 1;
+  EXPECT_THAT(FloorArchitecture::FromJson(j),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("fold_floors")));
+}
+
 TEST(MlpFloorModelTest, ConcurrentCallsAgree) {
   auto model = TestModel();
   Observation o;
@@ -118,6 +204,28 @@ TEST(ShippedBundleTest, SolvesMostEpisodes) {
   EXPECT_GE(result->success_rate, 0.75) << result->successes << "/" << result->episodes;
 }
 
+// floor/v2 is floor/v1's weights with the floors folded; v1 still loads without folding.
+TEST(ShippedBundleTest, FloorV2FoldsTheFloorsOfV1sWeights) {
+  auto v1 = LoadModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v1", "floor");
+  auto v2 = LoadModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v2", "floor");
+  ASSERT_THAT(v1, IsOk());
+  ASSERT_THAT(v2, IsOk());
+  EXPECT_EQ(v2->model->specs().name, "floor/v2");
+  EXPECT_FALSE(dynamic_cast<const MlpFloorModel&>(*v1->model).architecture().fold_floors);
+  EXPECT_TRUE(dynamic_cast<const MlpFloorModel&>(*v2->model).architecture().fold_floors);
+  Observation o;
+  o.values = {0.7f, 0.2f, 1.3f, 0.3f};
+  const StateMatrix pairs = LookAlikePairs();
+  Eigen::VectorXf s1, s2;
+  v1->model->Density(*v1->model->Encode(o), pairs, s1);
+  v2->model->Density(*v2->model->Encode(o), pairs, s2);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(s2[2 * i], s1[2 * i]) << i;       // the lower floor as v1 scores it
+    EXPECT_EQ(s2[2 * i + 1], s1[2 * i]) << i;   // the upper floor likewise
+    EXPECT_NE(s1[2 * i + 1], s1[2 * i]) << i;   // where v1 prefers one floor
+  }
+}
+
 }  // namespace
 }  // namespace vts::models
 
@@ -135,4 +243,14 @@ struct FloorV1Case {
   }
 };
 INSTANTIATE_TYPED_TEST_SUITE_P(FloorV1, ObservationModelConformance, FloorV1Case);
+
+struct FloorV2Case : FloorV1Case {
+  static std::shared_ptr<const models::ObservationModel> MakeModel() {
+    auto model = models::LoadObservationModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v2",
+                                              "floor");
+    EXPECT_TRUE(model.ok()) << model.status();
+    return model.ok() ? *model : nullptr;
+  }
+};
+INSTANTIATE_TYPED_TEST_SUITE_P(FloorV2, ObservationModelConformance, FloorV2Case);
 }  // namespace vts::testing
