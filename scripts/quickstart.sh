@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job through the service, as a user would:
 # vts-server on the shipped models, vts-client playing EPISODES (default 100) seeded Floor
-# Positioning episodes as remote sessions on the default bundle (the newest models/floor/*, or
+# Positioning episodes as remote sessions on the default bundle (floor/v1, or
 # MODEL=floor/<version>), pictures of the first one, then SIGTERM (the server drains, exits 0).
+# floor/v2 is not the default: docs/learned-models.md, "Trap entries".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 scripts/build.sh
-bundle=$(ls -d models/floor/*/ 2>/dev/null | sort | tail -n 1)
-bundle=${bundle%/}
-MODEL=${MODEL:-${bundle:+floor/${bundle##*/}}}
-[ -n "$MODEL" ] || { echo "no bundle under models/floor/; falling back to the oracle"; MODEL=floor/oracle; }
+MODEL=${MODEL:-floor/v1}
+[ "$MODEL" = floor/oracle ] || [ -d "models/$MODEL" ] ||
+  { echo "no bundle models/$MODEL; falling back to the oracle"; MODEL=floor/oracle; }
 mkdir -p out
 rm -f out/quickstart.port
 # Port 0: the server picks a free port and writes it to --port_file, so a busy 50051 is no problem.

@@ -4,7 +4,7 @@
 // carries, so a bundle brings the planner and filter values it was tuned with and no code names a
 // domain. The shipped lightdark/v3 carries max_backup 0.75 and min_proposals 3
 // (docs/lightdark-learned.md, "Backups" and "Proposals"); floor/v1 carries none, keeping the
-// spec's mean backup (docs/learned-models.md). Tools and the server start from these and then
+// spec's mean backup (docs/learned-models.md); floor/v2 carries hold_goal_particles 1. Tools and the server start from these and then
 // apply the caller's flags or settings.
 //
 // The manifest section, every key optional, named as the option fields:
