@@ -32,14 +32,20 @@ ABSL_FLAG(int, first_episode, 0,
           "index of the first episode (seeds derive from the index: --first_episode 35 --episodes 1 "
           "--render DIR replays episode 35 of a longer run)");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
-// Unset, these three take the model's tuned values (its bundle's agent_defaults,
+// Unset, these five take the model's tuned values (its bundle's agent_defaults,
 // core/agent/tuned_options.h).
 ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
           "filter: particles drawn from P(o) at every resampling, at least "
           "(default: the bundle's agent_defaults, 3 for lightdark/v3, else 0)");
 ABSL_FLAG(std::optional<double>, max_backup, std::nullopt,
           "planner: weight of the best action value in backups, 0 = the Monte Carlo mean "
-          "(default: the bundle's agent_defaults, 0.75 for lightdark/v3, else 0)");
+          "(default: the bundle's agent_defaults, 0.75 for lightdark/v3, 1 for lightdark/v4, else 0)");
+ABSL_FLAG(std::optional<bool>, reward_ordered_widening, std::nullopt,
+          "planner: action widening tries the untried actions of best expected immediate reward "
+          "first (default: the bundle's agent_defaults, true for lightdark/v4, else false)");
+ABSL_FLAG(std::optional<double>, roughening, std::nullopt,
+          "filter: std. dev. of the jitter on resampled particles, state units (default: the "
+          "bundle's agent_defaults, 0.05 for lightdark/v4, else 0)");
 ABSL_FLAG(std::optional<double>, exploration, std::nullopt,
           "planner: UCB exploration constant c (default: the bundle's agent_defaults, else 10)");
 ABSL_FLAG(int, queries, 100, "PFT-DPW simulations per decision");
@@ -87,6 +93,9 @@ absl::Status Run() {
   options.planner.max_backup = absl::GetFlag(FLAGS_max_backup).value_or(options.planner.max_backup);
   options.planner.exploration =
       absl::GetFlag(FLAGS_exploration).value_or(options.planner.exploration);
+  options.planner.reward_ordered_widening = absl::GetFlag(FLAGS_reward_ordered_widening)
+                                                .value_or(options.planner.reward_ordered_widening);
+  options.filter.roughening = absl::GetFlag(FLAGS_roughening).value_or(options.filter.roughening);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
   options.planner.threads = absl::GetFlag(FLAGS_threads);
@@ -163,6 +172,8 @@ absl::Status Run() {
                              {"max_backup", options.planner.max_backup},
                              {"exploration", options.planner.exploration},
                              {"min_proposals", options.filter.min_proposals},
+                             {"reward_ordered_widening", options.planner.reward_ordered_widening},
+                             {"roughening", options.filter.roughening},
                              {"jobs", jobs},
                              {"threads", options.planner.threads},
                              {"runner", "vts-eval"}};

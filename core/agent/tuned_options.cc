@@ -21,7 +21,9 @@ using Fields = std::map<std::string, std::function<bool(const Json&, Options&)>>
 template <typename Options, typename T>
 std::function<bool(const Json&, Options&)> Field(T Options::*member) {
   return [member](const Json& v, Options& o) {
-    if constexpr (std::is_integral_v<T>) {
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) return false;
+    } else if constexpr (std::is_integral_v<T>) {
       if (!v.is_number_integer()) return false;
     } else {
       if (!v.is_number()) return false;
@@ -43,6 +45,7 @@ const Fields<planner::PlannerOptions>& PlannerFields() {
       {"particles_per_node", Field(&P::particles_per_node)},
       {"max_depth", Field(&P::max_depth)},
       {"max_backup", Field(&P::max_backup)},
+      {"reward_ordered_widening", Field(&P::reward_ordered_widening)},
   };
   return *fields;
 }
@@ -56,6 +59,7 @@ const Fields<belief::FilterOptions>& FilterFields() {
       {"proposal_decay", Field(&F::proposal_decay)},
       {"min_proposals", Field(&F::min_proposals)},
       {"hold_goal_particles", Field(&F::hold_goal_particles)},
+      {"roughening", Field(&F::roughening)},
   };
   return *fields;
 }

@@ -3,7 +3,8 @@
 // (AgentOptions{}, docs/method.md §7) overlaid with the "agent_defaults" its bundle's manifest
 // carries, so a bundle brings the planner and filter values it was tuned with and no code names a
 // domain. The shipped lightdark/v3 carries max_backup 0.75 and min_proposals 3
-// (docs/lightdark-learned.md, "Backups" and "Proposals"); floor/v1 carries none, keeping the
+// (docs/lightdark-learned.md, "Backups" and "Proposals"), lightdark/v4 those plus
+// reward_ordered_widening and roughening ("Traps"); floor/v1 carries none, keeping the
 // spec's mean backup (docs/learned-models.md); floor/v2 carries hold_goal_particles 1. Tools and the server start from these and then
 // apply the caller's flags or settings.
 //
@@ -11,8 +12,9 @@
 //   "agent_defaults": {"planner": {"max_backup": 0.75}, "filter": {"min_proposals": 3}}
 // planner: max_queries, exploration, action_widening_k, action_widening_alpha,
 //          observation_widening_k, observation_widening_alpha, particles_per_node, max_depth,
-//          max_backup; filter: num_particles, resample_every, proposal_fraction, proposal_decay,
-//          min_proposals, hold_goal_particles.
+//          max_backup, reward_ordered_widening (true/false); filter: num_particles,
+//          resample_every, proposal_fraction, proposal_decay, min_proposals,
+//          hold_goal_particles, roughening.
 #pragma once
 
 #include <string>

@@ -33,6 +33,10 @@ absl::Status FilterOptions::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "filter hold_goal_particles is ", hold_goal_particles, "; must be 0 or 1"));
   }
+  if (!(roughening >= 0.0 && roughening <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("filter roughening is ", roughening, "; must be in [0, 1]"));
+  }
   return absl::OkStatus();
 }
 
@@ -74,6 +78,7 @@ void ParticleFilter::ResampleIfDue(const Features& features, Rng& rng,
   StateMatrix next(n, belief.particles.dim());
   SystematicResample(belief.particles.states, belief.particles.weights, rng,
                      next.topRows(n - proposed));
+  if (options_.roughening > 0.0) domain_.Roughen(next, n - proposed, options_.roughening, rng);
   StateMatrix fresh;
   model_.Propose(features, proposed, rng, fresh);
   next.bottomRows(proposed) = fresh;

@@ -2,8 +2,8 @@
 // ParticleFilter: the real-step belief update of VTS (docs/method.md §6), in three stages a
 // caller runs in order each step:
 //   Reweight(o_t)        measurement update with Z under the configured likelihood rule;
-//   ResampleIfDue(o_t)   every `resample_every` steps: resample, inject ⌊p·N·decay^t⌋ proposals
-//                        from P(o_t), weights uniform;
+//   ResampleIfDue(o_t)   every `resample_every` steps: resample (roughened, if set), inject
+//                        ⌊p·N·decay^t⌋ proposals from P(o_t), weights uniform;
 //   Predict(a_t)         move every particle with the domain's collision-aware transition; t += 1.
 // The filter holds no belief of its own: it transforms a ParticleBelief the caller owns. Const and
 // thread safe; scratch buffers are per call.
@@ -32,6 +32,11 @@ struct FilterOptions {
   // removes the right floor's particles on the goal's doorstep and leaves the wrong floor's
   // (docs/learned-models.md, "Trap entries"); floor/v2's manifest sets 1.
   int hold_goal_particles = 0;
+  // Roughening: the resampled copies (not the fresh proposals) move by N(0, roughening²) in the
+  // state's unknown components (Domain::Roughen), state units; 0 (the spec) keeps exact copies.
+  // With deterministic dynamics resampling leaves a few distinct states, a belief far narrower
+  // than its error, and the planner then walks along a trap's edge it believes clear.
+  double roughening = 0.0;
   LikelihoodRule likelihood_rule = LikelihoodRule::kDensityRatio;
 
   absl::Status Validate() const;

@@ -95,6 +95,19 @@ class Domain {
   // planner's answer when a search is cancelled before its first simulation.
   virtual int GreedyAction(const ParticleSet& belief) const = 0;
 
+  // [optional] Roughening (belief::FilterOptions::roughening): moves each of the first `count`
+  // rows of `states` by N(0, sigma²) in its unknown continuous components, to a valid state. The
+  // default moves every component and clamps it to the state bounds.
+  virtual void Roughen(StateMatrix& states, int count, double sigma, Rng& rng) const {
+    const DomainSpec& s = spec();
+    for (int i = 0; i < count; ++i) {
+      for (int d = 0; d < states.cols(); ++d) {
+        states(i, d) = std::clamp(states(i, d) + static_cast<float>(sigma * rng.Normal()),
+                                  s.state_lower[d], s.state_upper[d]);
+      }
+    }
+  }
+
   // [optional] How far a belief's mean state is from the true state (the evaluation's particle
   // distance). Domains with known state components (a heading) leave them out.
   virtual double BeliefError(StateRow belief_mean, StateRow true_state) const {

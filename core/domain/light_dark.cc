@@ -195,6 +195,21 @@ Observation LightDark::Sense(StateRow state, Rng& rng) const {
   return o;
 }
 
+void LightDark::Roughen(StateMatrix& states, int count, double sigma, Rng& rng) const {
+  constexpr int kRoughenTries = 8;
+  for (int i = 0; i < count; ++i) {
+    for (int t = 0; t < kRoughenTries; ++t) {
+      const float x = states(i, 0) + static_cast<float>(sigma * rng.Normal());
+      const float y = states(i, 1) + static_cast<float>(sigma * rng.Normal());
+      if (Hallway::IsFree(x, y) && !task_.goal.Contains(x, y)) {
+        states(i, 0) = x;
+        states(i, 1) = y;
+        break;
+      }
+    }
+  }
+}
+
 double LightDark::ClimbTrapCost(float px, float py, int up) const {
   // The climb is blind (the robot is in the dark), so a particle whose column runs into one of the
   // task's extra traps pays for every step that ends inside it, discounted as in the tree. Without

@@ -62,6 +62,9 @@ class LightDark final : public Domain {
   bool IsTerminal(StateRow state) const override;
   absl::Status ValidateObservation(const Observation& observation) const override;
   int GreedyAction(const ParticleSet& belief) const override;
+  // (x, y) only, the heading is known; a draw that lands in solid wall or in the goal (a state the
+  // going episode contradicts) is redrawn, up to kRoughenTries times, else the particle stays.
+  void Roughen(StateMatrix& states, int count, double sigma, Rng& rng) const override;
   // (x, y) only: the heading is known to the agent.
   double BeliefError(StateRow belief_mean, StateRow true_state) const override;
 

@@ -147,7 +147,8 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, TreeWorkspace& ws) cons
   if (children < num_actions && MayWiden(children, tree.belief_visits[b], options_.action_widening_k,
                                          options_.action_widening_alpha)) {
     // Uniform among the actions not yet tried here (no duplicate siblings).
-    const uint32_t untried = ~tree.belief_tried_mask[b] & ((num_actions == 32) ? ~0u : ((1u << num_actions) - 1));
+    uint32_t untried = ~tree.belief_tried_mask[b] & ((num_actions == 32) ? ~0u : ((1u << num_actions) - 1));
+    if (options_.reward_ordered_widening) untried = BestRewardActions(b, untried, ws);
     int k = rng.UniformInt(std::popcount(untried));
     uint32_t bits = untried;
     while (k-- > 0) bits &= bits - 1;
@@ -165,6 +166,30 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, TreeWorkspace& ws) cons
     }
   }
   return best;
+}
+
+uint32_t PftDpwPlanner::BestRewardActions(int32_t b, uint32_t actions, TreeWorkspace& ws) const {
+  if (std::popcount(actions) < 2) return actions;
+  SearchTree& tree = ws.tree;
+  std::array<double, 32> reward{};
+  double best = -std::numeric_limits<double>::infinity();
+  for (uint32_t bits = actions; bits != 0; bits &= bits - 1) {
+    const int action = std::countr_zero(bits);
+    // ws.moved and ws.outcome are scratch here: ExpandBelief recomputes them for the chosen action.
+    domain_.Transition(tree.Particles(b), action, ws.moved, ws.outcome);
+    // The root keeps the filter's weights; every other node is uniform after resampling.
+    reward[action] = b == 0 ? ws.root_weights.dot(ws.outcome.rewards)
+                            : ws.outcome.rewards.mean();
+    best = std::max(best, reward[action]);
+  }
+  // Equal up to float rounding of the weighted sums.
+  const double tie = 1e-4 * (1.0 + std::fabs(best));
+  uint32_t kept = 0;
+  for (uint32_t bits = actions; bits != 0; bits &= bits - 1) {
+    const int action = std::countr_zero(bits);
+    if (reward[action] >= best - tie) kept |= 1u << action;
+  }
+  return kept;
 }
 
 double PftDpwPlanner::Simulate(int32_t b, int depth, Rng& rng, TreeWorkspace& ws) const {

@@ -76,6 +76,9 @@ class PftDpwPlanner {
   // Creates the belief child of `action_node` under `parent`; returns its id.
   int32_t ExpandBelief(int32_t parent, int32_t action_node, Rng& rng, TreeWorkspace& ws) const;
   int32_t SelectAction(int32_t belief, Rng& rng, TreeWorkspace& ws) const;
+  // The subset of `actions` (a bit mask) whose expected immediate reward under belief node `b` is
+  // the best (PlannerOptions::reward_ordered_widening).
+  uint32_t BestRewardActions(int32_t b, uint32_t actions, TreeWorkspace& ws) const;
 
   const domain::Domain& domain_;
   const models::ObservationModel& model_;

@@ -23,8 +23,15 @@ struct PlannerOptions {
   int max_depth = 10;
   // What a belief node passes up to its parent's Q: (1 − w)·the sampled return + w·its best
   // action value. 0 is the spec's Monte Carlo mean; next to a trap it lets random widening drag
-  // the value of approaching below waiting, so lightdark/v3's manifest sets 0.75 (TunedAgentOptions).
+  // the value of approaching below waiting, so lightdark/v3's manifest sets 0.75 and v4's 1
+  // (TunedAgentOptions).
   double max_backup = 0.0;
+  // Action widening draws among the untried actions with the best expected immediate reward
+  // under the node's belief (ties uniform) instead of among all untried ones. Off is the spec's
+  // uniform draw. Beside a trap the uniform draw tries the moves into it at a node's first visits,
+  // and those returns stay in its parent's mean: the search then preferred waiting beside a trap
+  // to walking past it (docs/lightdark-learned.md, lightdark/v4).
+  bool reward_ordered_widening = false;
   belief::LikelihoodRule likelihood_rule = belief::LikelihoodRule::kDensityRatio;
   // Search threads for one decision (root-parallel trees, pft_dpw.h); the plan depends on it.
   int threads = 1;

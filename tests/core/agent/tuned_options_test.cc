@@ -30,12 +30,26 @@ TEST(TunedAgentOptionsTest, ShippedLightDarkBlendsBackupsAndKeepsProposing) {
   EXPECT_EQ(tuned->planner.max_backup, 0.75);
   EXPECT_EQ(tuned->filter.min_proposals, 3);
   // Everything else is the paper's.
+  EXPECT_FALSE(tuned->planner.reward_ordered_widening);
+  EXPECT_EQ(tuned->filter.roughening, 0.0);
   const AgentOptions paper;
   EXPECT_EQ(tuned->planner.max_queries, paper.planner.max_queries);
   EXPECT_EQ(tuned->planner.exploration, paper.planner.exploration);
   EXPECT_EQ(tuned->filter.num_particles, paper.filter.num_particles);
   EXPECT_EQ(tuned->filter.proposal_fraction, paper.filter.proposal_fraction);
   EXPECT_EQ(tuned->filter.proposal_decay, paper.filter.proposal_decay);
+}
+
+TEST(TunedAgentOptionsTest, ShippedLightDarkV4AlsoOrdersWideningAndRoughens) {
+  absl::StatusOr<AgentOptions> tuned = TunedAgentOptions(ShippedDefaults("lightdark/v4"), "v4");
+  ASSERT_TRUE(tuned.ok()) << tuned.status();
+  EXPECT_EQ(tuned->planner.max_backup, 1.0);
+  EXPECT_TRUE(tuned->planner.reward_ordered_widening);
+  EXPECT_EQ(tuned->filter.min_proposals, 3);
+  EXPECT_EQ(tuned->filter.roughening, 0.05);
+  const AgentOptions paper;
+  EXPECT_EQ(tuned->planner.max_queries, paper.planner.max_queries);
+  EXPECT_EQ(tuned->planner.exploration, paper.planner.exploration);
 }
 
 TEST(TunedAgentOptionsTest, ShippedFloorAndOraclesKeepTheSpecsMeanBackup) {
@@ -65,10 +79,11 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
        {{"max_queries", 7}, {"exploration", 2.5}, {"action_widening_k", 2.0},
         {"action_widening_alpha", 0.5}, {"observation_widening_k", 3.0},
         {"observation_widening_alpha", 0.125}, {"particles_per_node", 50}, {"max_depth", 4},
-        {"max_backup", 0.5}}},
+        {"max_backup", 0.5}, {"reward_ordered_widening", true}}},
       {"filter",
        {{"num_particles", 60}, {"resample_every", 2}, {"proposal_fraction", 0.25},
-        {"proposal_decay", 0.5}, {"min_proposals", 1}, {"hold_goal_particles", 1}}}};
+        {"proposal_decay", 0.5}, {"min_proposals", 1}, {"hold_goal_particles", 1},
+        {"roughening", 0.05}}}};
   absl::StatusOr<AgentOptions> o = TunedAgentOptions(defaults, "b");
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->planner.max_queries, 7);
@@ -80,12 +95,14 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
   EXPECT_EQ(o->planner.particles_per_node, 50);
   EXPECT_EQ(o->planner.max_depth, 4);
   EXPECT_EQ(o->planner.max_backup, 0.5);
+  EXPECT_TRUE(o->planner.reward_ordered_widening);
   EXPECT_EQ(o->filter.num_particles, 60);
   EXPECT_EQ(o->filter.resample_every, 2);
   EXPECT_EQ(o->filter.proposal_fraction, 0.25);
   EXPECT_EQ(o->filter.proposal_decay, 0.5);
   EXPECT_EQ(o->filter.min_proposals, 1);
   EXPECT_EQ(o->filter.hold_goal_particles, 1);
+  EXPECT_EQ(o->filter.roughening, 0.05);
 }
 
 TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
@@ -104,6 +121,9 @@ TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
   refused({{"filter", {{"min_proposals", 2.5}}}}, "filter.min_proposals is 2.5");
   refused({{"planner", {{"max_backup", 1.5}}}}, "max_backup is 1.5");
   refused({{"planner", {{"max_queries", 0}}}}, "max_queries is 0");
+  refused({{"planner", {{"reward_ordered_widening", 1}}}}, "planner.reward_ordered_widening is 1");
+  refused({{"filter", {{"roughening", true}}}}, "filter.roughening is true");
+  refused({{"filter", {{"roughening", 2.0}}}}, "roughening is 2");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "core/belief/particle_filter.h"
 
+#include <limits>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -115,6 +117,40 @@ TEST_F(ParticleFilterTest, ResampleOnlyOnScheduleAndInjectProposals) {
   for (int i = 79; i < 100; ++i) {
     EXPECT_NEAR(b.particles.states(i, 0), 1.5f, 0.05f);  // proposals near the observation
   }
+}
+
+// Roughening moves the resampled copies (all of particle 0 here) by about its σ and leaves the
+// proposals as P drew them; off, the copies are exact (the test above).
+TEST_F(ParticleFilterTest, RougheningJittersTheResampledCopiesOnly) {
+  FilterOptions options;
+  options.roughening = 0.02;
+  ParticleFilter rough(floor_, oracle_, options);
+  Rng rng(5);
+  ParticleBelief b = rough.Initialize(rng);
+  b.particles.weights.setZero();
+  b.particles.weights[0] = 1.0f;
+  const Eigen::RowVectorXf heavy = b.particles.states.row(0);
+  Features o(4);
+  o << 1.5f, 0.25f, 0.5f, 0.25f;
+  b.step = 3;
+  rough.ResampleIfDue(o, rng, b);
+  ASSERT_EQ(b.particles.size(), 100);
+  double squares = 0.0;
+  int moved = 0;
+  for (int i = 0; i < 79; ++i) {
+    const Eigen::RowVectorXf d = b.particles.states.row(i) - heavy;
+    squares += d.squaredNorm();
+    if (d.norm() > 0.0f) ++moved;
+  }
+  EXPECT_EQ(moved, 79);
+  // E‖d‖² = 2σ² = 8e-4 for the two coordinates; 79 draws put the mean well within a factor 2.
+  EXPECT_NEAR(squares / 79, 8e-4, 4e-4);
+  for (int i = 79; i < 100; ++i) EXPECT_NEAR(b.particles.states(i, 0), 1.5f, 0.05f);
+  options.roughening = -0.1;
+  EXPECT_THAT(options.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                           ::testing::HasSubstr("roughening is -0.1")));
+  options.roughening = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(options.Validate(), StatusIs(absl::StatusCode::kInvalidArgument));
 }
 
 TEST_F(ParticleFilterTest, PredictMovesEveryParticleAndCountsSteps) {

@@ -252,6 +252,30 @@ TEST(LightDarkTest, RolloutValueChargesABlindClimbThroughAnExtraTrap) {
   EXPECT_EQ(LightDark(above).RolloutValue(belief, rng), free_climb);
 }
 
+// Roughening moves (x, y) only, never into solid wall or the goal: particles at the goal
+// pocket's mouth and against the wall beside it stay free and outside the goal, headings kept.
+TEST(LightDarkTest, RoughenKeepsHeadingsAndFreeSpaceOutsideTheGoal) {
+  const LightDark ld;
+  StateMatrix states(200, 3);
+  for (int i = 0; i < 200; ++i) {
+    states.row(i) = i % 2 == 0 ? State(4.25f, 0.26f, kPi / 2) : State(3.9f, 0.26f, kPi);
+  }
+  const StateMatrix before = states;
+  Rng rng(3);
+  ld.Roughen(states, 150, 0.1, rng);
+  int moved = 0;
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_EQ(states(i, 2), before(i, 2));
+    EXPECT_TRUE(Hallway::IsFree(states(i, 0), states(i, 1))) << i;
+    EXPECT_FALSE(ld.IsTerminal(states.row(i))) << i;
+    if (states.row(i) != before.row(i)) ++moved;
+    if (i >= 150) {
+      EXPECT_EQ(states.row(i), before.row(i));  // beyond `count`
+    }
+  }
+  EXPECT_GT(moved, 100);  // about half of the draws at the goal's mouth land in the pocket
+}
+
 TEST(LightDarkTest, GreedyActionWalksToThePocket) {
   const LightDark ld;
   ParticleSet b;

@@ -118,6 +118,34 @@ TEST(PftDpwRulesTest, ActionWideningAddsAChildWhileChildrenAtMostKTimesNToTheAlp
   EXPECT_EQ(PlanFromZero(arms, options, 20).action_nodes, 3);
 }
 
+// Four arms ending at once, 0 and 1 into a trap (−100), 2 and 3 at the shaping cost (−1); k_a = 1,
+// α_a = 1/2 as above, so the root has two children after 2 simulations and three after 5. With
+// reward-ordered widening the first two are the safe arms whatever the seed; the uniform draw
+// picks a trap arm among the first two for some seed.
+TEST(PftDpwRulesTest, RewardOrderedWideningTriesTheBestImmediateRewardFirst) {
+  const ScriptedMove trap{1, -100.0f, true}, safe{1, -1.0f, true};
+  const ScriptedDomain arms({{trap, trap, safe, safe}, {safe, safe, safe, safe}}, {0, 0});
+  PlannerOptions options = ScriptOptions();
+  options.action_widening_k = 1.0;
+  options.action_widening_alpha = 0.5;
+  const auto tried = [](const PlanResult& r) {
+    std::vector<int> actions;
+    for (const RootActionStats& s : r.root_actions) actions.push_back(s.action);
+    return actions;
+  };
+  bool uniform_tried_a_trap = false;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    options.reward_ordered_widening = false;
+    const std::vector<int> uniform = tried(PlanFromZero(arms, options, 2, seed));
+    uniform_tried_a_trap |= uniform[0] < 2 || uniform[1] < 2;
+    options.reward_ordered_widening = true;
+    EXPECT_THAT(tried(PlanFromZero(arms, options, 2, seed)), ::testing::ElementsAre(2, 3)) << seed;
+    // Once the safe arms are tried, the traps come next (ties drawn uniformly).
+    EXPECT_EQ(tried(PlanFromZero(arms, options, 5, seed)).size(), 3u) << seed;
+  }
+  EXPECT_TRUE(uniform_tried_a_trap);
+}
+
 // One action 0 → 1 → 1 → …, no reward, depth 1 (a revisited child is not searched below). With
 // k_o = 1, α_o = 1/2 the action makes a new belief child at N(a) = 0, 1 and 4 (children ≤ √N(a)),
 // i.e. in simulations 1, 2 and 5, and revisits one in simulations 3 and 4.
