@@ -7,7 +7,7 @@
 // calibrated G imagines observations that localize about as well as the real ones (the tree's
 // value of information rests on that).
 //
-//   vts-localization --model_dir models/lightdark/v3 [--trials 300] [--seed 3]
+//   vts-localization --model_dir models/lightdark/v4 [--trials 300] [--seed 3]
 #include <cmath>
 #include <cstdio>
 
@@ -18,7 +18,7 @@
 #include "core/models/model_loader.h"
 #include "core/util/command_line.h"
 
-ABSL_FLAG(std::string, model_dir, "models/lightdark/v3", "Light-Dark model bundle folder");
+ABSL_FLAG(std::string, model_dir, "models/lightdark/v4", "Light-Dark model bundle folder");
 ABSL_FLAG(int, trials, 300, "true states per region");
 ABSL_FLAG(int, particles, 100, "particles per belief");
 ABSL_FLAG(uint64_t, seed, 3, "random seed");

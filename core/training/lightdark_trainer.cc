@@ -171,9 +171,10 @@ TrainingSetup Setup(const LightDarkTrainOptions& o) {
                {"pool", o.pool},
                {"refresh", o.refresh},
                {"noise_curriculum", {0.0, 0.1, 0.2, 0.4}}},
-          // What the evaluations chose for Light-Dark (docs/lightdark-learned.md, "Backups"
-          // and "Proposals"); a new bundle carries it like the shipped lightdark/v3.
-          Json{{"planner", {{"max_backup", 0.75}}}, {"filter", {{"min_proposals", 3}}}}};
+          // What the evaluations chose for Light-Dark (docs/lightdark-learned.md, "Backups",
+          // "Proposals" and "Traps"); a new bundle carries it like the shipped lightdark/v4.
+          Json{{"planner", {{"max_backup", 1.0}, {"reward_ordered_widening", true}}},
+               {"filter", {{"min_proposals", 3}, {"roughening", 0.05}}}}};
 }
 
 class LightDarkTask final : public TrainingTask {

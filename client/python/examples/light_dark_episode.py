@@ -6,7 +6,7 @@ process (vts-world), standing in for a robot and its camera; each 32x32 RGB fram
 server PNG-encoded (or raw with --encoding raw).
 
   python3 examples/light_dark_episode.py --server 127.0.0.1:50051 --world build/bin/vts-world \
-      --model lightdark/v3
+      --model lightdark/v4
 """
 import argparse
 import sys
@@ -18,7 +18,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--server", default="127.0.0.1:50051", help="host:port[,host:port...]")
     parser.add_argument("--world", default="vts-world", help="path of the vts-world binary")
-    parser.add_argument("--model", default="lightdark/v3")
+    parser.add_argument("--model", default="lightdark/v4")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--episodes", type=int, default=1)
     parser.add_argument("--queries", type=int, default=100)
