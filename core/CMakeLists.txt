@@ -76,12 +76,15 @@ target_link_libraries(vts_command_line
 
 if(Torch_FOUND)
   add_library(vts_training
+    training/cvae_net.cc
     training/floor_data.cc
     training/floor_nets.cc
     training/floor_trainer.cc
     training/lightdark_data.cc
     training/lightdark_nets.cc
     training/lightdark_trainer.cc
+    training/mlp_net.cc
+    training/proposal_net.cc
     training/torch_runtime.cc
     training/train_loop.cc
   )

@@ -51,7 +51,7 @@ TrainingSetup Setup(const FloorTrainOptions& o) {
 class FloorTask final : public TrainingTask {
  public:
   explicit FloorTask(const FloorTrainOptions& o)
-      : o_(o), norm_(Normalization(o.loop.seed)), nets_(o.arch, o.zp_lr, o.g_lr) {}
+      : o_(o), norm_(Normalization(o.loop.seed)), nets_(o.arch, FloorCvaeShape(o.arch), o.zp_lr, o.g_lr) {}
 
   std::vector<std::string> loss_names() const override {
     return {"p_loss", "z_loss", "g_loss", "g_nll", "g_kl"};
@@ -122,7 +122,7 @@ class FloorTask final : public TrainingTask {
     const double wall_share = step < o_.g_steps / 5 ? 0.0 : 0.5;
     const GBatch b =
         SampleGBatch(rng, o_.g_states, o_.g_obs_per_state, wall_share, o_.arch.latent_dim, norm_);
-    const GNetImpl::Loss g = nets_.g->Compute(b.states, b.obs, b.noise, o_.g_beta);
+    const CvaeNetImpl::Loss g = nets_.g->Compute(b.states, b.obs, b.noise, o_.g_beta);
     nets_.g_opt.zero_grad();
     g.total.backward();
     nets_.g_opt.step();
@@ -133,7 +133,7 @@ class FloorTask final : public TrainingTask {
 
   const FloorTrainOptions o_;
   const models::FloorNormalization norm_;
-  ZpgNets<ZNet, PNet, GNet> nets_;
+  ZpgNets<ZNet> nets_;
 };
 
 }  // namespace

@@ -2,14 +2,17 @@
 // The 3D Light-Dark networks as LibTorch modules, built from the LightDarkArchitecture that the
 // torch-free LightDarkModel reads from a bundle, and exported under the bundle's tensor names
 // ("conv.0.weight", "z_joint.1.bias", …, "g_log_sigma"). One conv encoder is shared: Z's loss and
-// the heading classifier train it; P and G read its feature detached. Training-only.
+// the heading classifier train it; P and G (the shared ProposalNet and CvaeNet in Light-Dark's
+// shapes) read its feature detached. Training-only.
 #pragma once
 
 #include <torch/torch.h>
 
 #include "core/models/bundle.h"
 #include "core/models/lightdark_model.h"
-#include "core/training/floor_nets.h"
+#include "core/training/cvae_net.h"
+#include "core/training/mlp_net.h"
+#include "core/training/proposal_net.h"
 
 namespace vts::training {
 
@@ -35,29 +38,9 @@ class LdZNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(LdZNet);
 
-// P: e = obs(f); (x, y) normalized = joint([e, ε]).
-class LdPNetImpl : public torch::nn::Module {
- public:
-  explicit LdPNetImpl(const models::LightDarkArchitecture& arch);
-  torch::Tensor forward(torch::Tensor f, torch::Tensor eps);  // f [B, F], eps [B, K, n] → [B, K, 2]
-  MlpNet obs{nullptr}, joint{nullptr};
-};
-TORCH_MODULE(LdPNet);
+// G: x = the feature f [N, F] given c = (x, y normalized, cos θ, sin θ); the encoder reads [f, c].
+CvaeShape LightDarkCvaeShape(const models::LightDarkArchitecture& arch);
 
-// G: CVAE over the feature f given c = (x, y, cos θ, sin θ), with a learned output scale.
-class LdGNetImpl : public torch::nn::Module {
- public:
-  explicit LdGNetImpl(const models::LightDarkArchitecture& arch);
-  struct Loss {
-    torch::Tensor total, nll, kl;
-  };
-  Loss Compute(torch::Tensor c, torch::Tensor f, torch::Tensor noise, double beta);
-  MlpNet enc{nullptr}, dec{nullptr};
-  torch::nn::Linear mu{nullptr}, logvar{nullptr};
-  torch::Tensor log_sigma;
-};
-TORCH_MODULE(LdGNet);
-
-models::TensorMap ExportLightDarkTensors(LdZNet& z, LdPNet& p, LdGNet& g);
+models::TensorMap ExportLightDarkTensors(LdZNet& z, ProposalNet& p, CvaeNet& g);
 
 }  // namespace vts::training

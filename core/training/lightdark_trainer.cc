@@ -56,7 +56,7 @@ float CurriculumNoise(int step, int total) {
   return kLevels[std::min(3, 4 * step / std::max(1, total))];
 }
 
-using Nets = ZpgNets<LdZNet, LdPNet, LdGNet>;
+using Nets = ZpgNets<LdZNet>;
 
 StepLosses ZpStep(const LightDarkTrainOptions& o, const models::LightDarkNormalization& norm,
                   const LightDarkPool& pool, Nets& n, int step, Rng& rng) {
@@ -141,7 +141,7 @@ StepLosses GStep(const LightDarkTrainOptions& o, const models::LightDarkNormaliz
   torch::Tensor noise = torch::empty({static_cast<int64_t>(index.size()), o.arch.latent_dim});
   float* e = noise.data_ptr<float>();
   for (int64_t i = 0; i < noise.numel(); ++i) e[i] = static_cast<float>(rng.Normal());
-  const LdGNetImpl::Loss g = n.g->Compute(StateInput(s, norm), f, noise, o.g_beta);
+  const CvaeNetImpl::Loss g = n.g->Compute(StateInput(s, norm), f, noise, o.g_beta);
   n.g_opt.zero_grad();
   g.total.backward();
   n.g_opt.step();
@@ -184,7 +184,7 @@ class LightDarkTask final : public TrainingTask {
         pool_rng_(o.loop.seed ^ 0x5eedull),
         pool_(domain_, o.pool, pool_rng_),
         norm_(NormalizationOf(pool_)),
-        nets_(o.arch, o.zp_lr, o.g_lr) {}
+        nets_(o.arch, LightDarkCvaeShape(o.arch), o.zp_lr, o.g_lr) {}
 
   std::vector<std::string> loss_names() const override {
     return {kLossNames.begin(), kLossNames.end()};

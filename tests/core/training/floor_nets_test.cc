@@ -16,14 +16,14 @@ TEST(FloorNetsTest, Shapes) {
   torch::manual_seed(0);
   const models::FloorArchitecture arch;  // the spec's sizes
   ZNet z(arch);
-  PNet p(arch);
-  GNet g(arch);
+  ProposalNet p(arch.p_obs, arch.p_joint);
+  CvaeNet g(FloorCvaeShape(arch));
   const torch::Tensor o = torch::randn({5, 4});
   const torch::Tensor m = z->Features(o);
   EXPECT_EQ(m.sizes(), (std::vector<int64_t>{5, 16}));
   EXPECT_EQ(z->Logit(m, torch::randn({5, 2})).sizes(), (std::vector<int64_t>{5}));
   EXPECT_EQ(p->forward(o, torch::randn({5, 3, 64})).sizes(), (std::vector<int64_t>{5, 3, 2}));
-  const GNetImpl::Loss loss = g->Compute(torch::randn({5, 2}), o, torch::randn({5, 64}), 1.0);
+  const CvaeNetImpl::Loss loss = g->Compute(torch::randn({5, 2}), o, torch::randn({5, 64}), 1.0);
   EXPECT_EQ(loss.total.dim(), 0);
   EXPECT_TRUE(torch::isfinite(loss.total).item<bool>());
 }
@@ -32,8 +32,8 @@ TEST(FloorNetsTest, ExportMatchesArchitectureAndInference) {
   torch::manual_seed(1);
   const models::FloorArchitecture arch = models::FloorArchitecture::WithHiddenWidth(32);
   ZNet z(arch);
-  PNet p(arch);
-  GNet g(arch);
+  ProposalNet p(arch.p_obs, arch.p_joint);
+  CvaeNet g(FloorCvaeShape(arch));
   const models::TensorMap tensors = ExportFloorTensors(z, p, g);
   const auto expected = arch.InferenceTensors();
   ASSERT_EQ(tensors.size(), expected.size());

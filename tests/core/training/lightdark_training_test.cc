@@ -53,8 +53,8 @@ TEST(LightDarkTrainingTest, TorchAndTorchFreeInferenceAgree) {
   torch::manual_seed(5);
   const models::LightDarkArchitecture arch;
   LdZNet z(arch);
-  LdPNet p(arch);
-  LdGNet g(arch);
+  ProposalNet p(arch.p_obs, arch.p_joint);
+  CvaeNet g(LightDarkCvaeShape(arch));
   const std::string dir = (fs::path(testing::TempDir()) / "agree").string();
   const models::LightDarkNormalization norm;
   nlohmann::json manifest{{"domain", "lightdark"}, {"architecture", arch.ToJson()},
