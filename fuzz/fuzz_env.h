@@ -1,11 +1,14 @@
 // File: fuzz_env.h
 // What the fuzz targets share: the models the service hosts (the Floor oracle and the bundles in
-// models/), loaded and warmed once per process as vts-server does it; the agent factory that
-// builds a session as Reset does (settings overlaid on the domain's tuned defaults) and rebuilds a
-// stored one; and Fail(), which turns a broken invariant into a crash so that libFuzzer keeps the
-// input like any other finding.
+// models/), loaded and warmed once per process as vts-server does it, before the first input
+// (InitializeTarget, every target's LLVMFuzzerInitialize); the input layout of a control byte and
+// the bytes it governs (WithControlByte); the agent factory that builds a session as Reset does
+// (settings overlaid on the domain's tuned defaults) and rebuilds a stored one; and Fail(), which
+// turns a broken invariant into a crash so that libFuzzer keeps the input like any other finding.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
@@ -50,6 +53,22 @@ inline std::vector<std::shared_ptr<const server::ModelEntry>> HostedModels() {
     hosted.push_back(served.entry);
   }
   return hosted;
+}
+
+// The models load before the first input, outside libFuzzer's per-input timeout. Returns
+// libFuzzer's 0.
+inline int InitializeTarget() {
+  Registry();
+  return 0;
+}
+
+// The input of the image, request and snapshot targets: one control byte, then the bytes it
+// governs. Calls check(control, bytes) unless the input is empty; returns libFuzzer's 0.
+template <typename Check>
+int WithControlByte(const uint8_t* data, size_t size, Check check) {
+  if (size < 1) return 0;
+  check(data[0], std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+  return 0;
 }
 
 // As PlanningService::MakeAgent: UNAVAILABLE for a model this process does not host.

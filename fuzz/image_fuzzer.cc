@@ -47,21 +47,7 @@ void CheckHeader(const absl::StatusOr<wire::ImageHeader>& header, const char* wh
   }
 }
 
-}  // namespace
-}  // namespace vts::fuzz
-
-// The models load before the first input, outside libFuzzer's per-input timeout.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vts::fuzz::Registry();
-  return 0;
-}
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace vts;
-  using namespace vts::fuzz;
-  if (size < 1) return 0;
-  const uint8_t control = data[0];
-  std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+void CheckImage(uint8_t control, std::string bytes) {
   if (control & 8) FixPngCrcs(bytes);
 
   const absl::StatusOr<wire::ImageHeader> png = wire::PngHeader(bytes);
@@ -104,5 +90,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!entry.default_domain->ValidateObservation(*o).ok()) Fail("the domain refuses an accepted image");
     if (!entry.model->Encode(*o).ok()) Fail("the model refuses an accepted image");
   }
-  return 0;
+}
+
+}  // namespace
+}  // namespace vts::fuzz
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return vts::fuzz::InitializeTarget(); }
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return vts::fuzz::WithControlByte(data, size, vts::fuzz::CheckImage);
 }

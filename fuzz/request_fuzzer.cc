@@ -157,69 +157,55 @@ void CheckPlanSettings(const v1::PlannerSettings& settings) {
 }
 
 template <typename Message>
-bool Parse(const uint8_t* data, size_t size, Message* message) {
-  return message->ParseFromArray(data, static_cast<int>(size));
+bool Parse(const std::string& bytes, Message* message) {
+  return message->ParseFromString(bytes);
 }
 
-}  // namespace
-}  // namespace vts::fuzz
-
-// The models load before the first input, outside libFuzzer's per-input timeout.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vts::fuzz::Registry();
-  return 0;
-}
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace vts;
-  using namespace vts::fuzz;
-  if (size < 1) return 0;
-  const uint8_t kind = data[0] % 9;
-  ++data;
-  --size;
-  switch (kind) {
+// kind modulo 9 chooses the message type.
+void CheckMessage(uint8_t kind, const std::string& bytes) {
+  switch (kind % 9) {
     case 0: {
       v1::ResetRequest req;
-      if (Parse(data, size, &req)) CheckReset(req);
+      if (Parse(bytes, &req)) CheckReset(req);
       break;
     }
     case 1: {
       v1::ObserveRequest req;
-      if (Parse(data, size, &req)) CheckObserveRequest(req);
+      if (Parse(bytes, &req)) CheckObserveRequest(req);
       break;
     }
     case 2: {
       v1::PlanRequest req;
-      if (!Parse(data, size, &req)) break;
+      if (!Parse(bytes, &req)) break;
       CheckName("session_id", req.session_id());
       CheckPlanSettings(req.settings());
       break;
     }
     case 3: {
       v1::ObserveAndPlanRequest req;
-      if (!Parse(data, size, &req)) break;
+      if (!Parse(bytes, &req)) break;
       CheckObserveRequest(req);
       CheckPlanSettings(req.settings());
       break;
     }
     case 4: {
       v1::CloseSessionRequest req;
-      if (Parse(data, size, &req)) CheckName("session_id", req.session_id());
+      if (Parse(bytes, &req)) CheckName("session_id", req.session_id());
       break;
     }
     case 5: {
       v1::GetBeliefRequest req;
-      if (Parse(data, size, &req)) CheckName("session_id", req.session_id());
+      if (Parse(bytes, &req)) CheckName("session_id", req.session_id());
       break;
     }
     case 6: {
       v1::ListModelsRequest req;
-      Parse(data, size, &req);
+      Parse(bytes, &req);
       break;
     }
     case 7: {  // what a client makes of a server's GetBelief answer
       v1::GetBeliefResponse resp;
-      if (!Parse(data, size, &resp)) break;
+      if (!Parse(bytes, &resp)) break;
       absl::StatusOr<ParticleSet> set = wire::BeliefFromProto(resp);
       CheckInvalid(set.status(), "BeliefFromProto");
       if (set.ok() && (set->size() != resp.num_particles() || set->dim() != resp.state_dim())) {
@@ -229,7 +215,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     case 8: {  // what a client makes of a server's Plan answer
       v1::PlanResponse resp;
-      if (!Parse(data, size, &resp)) break;
+      if (!Parse(bytes, &resp)) break;
       const planner::PlanResult plan = wire::PlanFromProto(resp);
       if (plan.root_actions.size() != static_cast<size_t>(resp.diagnostics().root_actions_size())) {
         Fail("PlanFromProto: root actions lost");
@@ -237,5 +223,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
   }
-  return 0;
+}
+
+}  // namespace
+}  // namespace vts::fuzz
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return vts::fuzz::InitializeTarget(); }
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return vts::fuzz::WithControlByte(data, size, vts::fuzz::CheckMessage);
 }

@@ -299,17 +299,8 @@ void Driver::Run(int op, const std::string& tenant, const uint8_t* data, size_t 
   }
 }
 
-}  // namespace
-}  // namespace vts::fuzz
-
-// The models load before the first input, outside libFuzzer's per-input timeout.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vts::fuzz::Registry();
-  return 0;
-}
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace vts::fuzz;
+// The input's records, one call each, in one fresh store; returns libFuzzer's 0.
+int RunCalls(const uint8_t* data, size_t size) {
   Driver driver;
   while (size >= 3) {
     const uint8_t op = data[0];
@@ -319,4 +310,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     size -= 3 + length;
   }
   return 0;
+}
+
+}  // namespace
+}  // namespace vts::fuzz
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return vts::fuzz::InitializeTarget(); }
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return vts::fuzz::RunCalls(data, size);
 }

@@ -15,18 +15,10 @@
 #include "fuzz/fuzz_env.h"
 #include "server/digest.h"
 
-// The models load before the first input, outside libFuzzer's per-input timeout.
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  vts::fuzz::Registry();
-  return 0;
-}
+namespace vts::fuzz {
+namespace {
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace vts;
-  using namespace vts::fuzz;
-  if (size < 1) return 0;
-  const uint8_t control = data[0];
-  std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+void CheckSnapshot(uint8_t control, std::string bytes) {
   if (control & 1) {
     const uint64_t digest = server::Fnv1a64(bytes);
     bytes.append("\xA1\x06", 2);  // field 100, fixed64
@@ -35,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   absl::StatusOr<server::Session> session = server::ParseSession("s-fuzz", bytes, AgentFactory());
   CheckCleanError(session.status(), {absl::StatusCode::kDataLoss, absl::StatusCode::kUnavailable},
                   "ParseSession");
-  if (!session.ok()) return 0;
+  if (!session.ok()) return;
   if (session->id != "s-fuzz" || session->agent == nullptr) Fail("restored session incomplete");
   CheckBelief(*session->agent, "restored");
   const std::string written = server::SerializeSession(*session);
@@ -61,5 +53,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   absl::StatusOr<server::Session> later =
       server::ParseSession("s-fuzz", server::SerializeSession(*session), AgentFactory());
   if (!later.ok()) Fail("a session that carried on does not restore: " + later.status().ToString());
-  return 0;
+}
+
+}  // namespace
+}  // namespace vts::fuzz
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return vts::fuzz::InitializeTarget(); }
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return vts::fuzz::WithControlByte(data, size, vts::fuzz::CheckSnapshot);
 }
