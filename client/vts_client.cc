@@ -8,7 +8,6 @@
 #include <grpcpp/grpcpp.h>
 
 #include <atomic>
-#include <cstdio>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -24,6 +23,7 @@
 #include "core/eval/report.h"
 #include "core/util/command_line.h"
 #include "core/util/percentile.h"
+#include "core/util/status_macros.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051",
           "vts-server address: host:port, a list IP:PORT,IP:PORT (calls balanced round robin), or "
@@ -51,9 +51,8 @@ namespace {
 absl::Status Run() {
   using namespace vts;
   const std::string domain_name = absl::GetFlag(FLAGS_domain);
-  auto domain_or = domain::MakeDomain(domain_name);
-  if (!domain_or.ok()) return domain_or.status();
-  std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
+                       domain::MakeDomain(domain_name));
   client::RemoteOptions remote;
   remote.model = absl::GetFlag(FLAGS_model);
   if (remote.model == "oracle") remote.model = domain_name + "/oracle";
@@ -147,12 +146,6 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  vts::ParseCommandLine(argc, argv,
-                        "Evaluates a remote VTS planning service over N episodes.");
-  const absl::Status status = Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "vts-client: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return vts::RunMain("vts-client", argc, argv,
+                      "Evaluates a remote VTS planning service over N episodes.", Run);
 }

@@ -328,10 +328,6 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  vts::ParseCommandLine(argc, argv, "Load generator for vts-server (perf_analyzer style).");
-  if (absl::Status st = Run(); !st.ok()) {
-    std::fprintf(stderr, "vts-loadgen: %s\n", st.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return vts::RunMain("vts-loadgen", argc, argv,
+                      "Load generator for vts-server (perf_analyzer style).", Run);
 }

@@ -71,7 +71,7 @@ target_link_libraries(vts_quick_eval PUBLIC vts_models vts_eval Threads::Threads
 add_library(vts_command_line util/command_line.cc)
 target_include_directories(vts_command_line PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vts_command_line
-  PUBLIC absl::flags absl::strings
+  PUBLIC absl::flags absl::status absl::strings
   PRIVATE absl::flags_config absl::flags_parse absl::flags_usage vts_warnings)
 
 if(Torch_FOUND)

@@ -7,7 +7,6 @@
 //   vts-curves --table docs/anytime-budget.tsv --x budget_ms --out docs/images/anytime-budget.png
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <string>
@@ -181,12 +180,6 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  vts::ParseCommandLine(argc, argv,
-                        "Draws anytime curves from a tab-separated table into a PNG.");
-  const absl::Status status = Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "vts-curves: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return vts::RunMain("vts-curves", argc, argv,
+                      "Draws anytime curves from a tab-separated table into a PNG.", Run);
 }

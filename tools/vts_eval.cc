@@ -3,7 +3,6 @@
 //
 //   vts-eval --domain floor --model_dir oracle --planner vts --episodes 1000 --seed 1 --json o.json
 #include <atomic>
-#include <cstdio>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -67,9 +66,8 @@ namespace {
 absl::Status Run() {
   using namespace vts;
   const std::string domain_name = absl::GetFlag(FLAGS_domain);
-  auto domain_or = domain::MakeDomain(domain_name);
-  if (!domain_or.ok()) return domain_or.status();
-  std::shared_ptr<const domain::Domain> domain = std::move(*domain_or);
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
+                       domain::MakeDomain(domain_name));
   const std::string model_flag = absl::GetFlag(FLAGS_model_dir);
   VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded,
                        models::LoadModel(model_flag, domain->spec().name));
@@ -185,11 +183,6 @@ absl::Status Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  vts::ParseCommandLine(argc, argv, "Evaluates a VTS planner in-process over N episodes.");
-  const absl::Status status = Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "vts-eval: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return vts::RunMain("vts-eval", argc, argv,
+                      "Evaluates a VTS planner in-process over N episodes.", Run);
 }

@@ -2,6 +2,8 @@
 #include "core/util/command_line.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <string_view>
 
 #include "absl/flags/parse.h"
@@ -40,6 +42,15 @@ std::vector<char*> ParseCommandLine(int argc, char** argv, absl::string_view usa
   absl::SetProgramUsageMessage(usage);
   std::vector<char*> args = FlagfilesFirst(argc, argv);
   return absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
+}
+
+int RunMain(absl::string_view name, int argc, char** argv, absl::string_view usage,
+            absl::Status (*run)()) {
+  ParseCommandLine(argc, argv, usage);
+  const absl::Status status = run();
+  if (status.ok()) return 0;
+  std::fprintf(stderr, "%s: %s\n", std::string(name).c_str(), status.ToString().c_str());
+  return 1;
 }
 
 std::vector<char*> FlagfilesFirst(int argc, char** argv) {

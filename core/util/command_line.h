@@ -7,6 +7,9 @@
 // matches, and prints "No flags matched"), moves --flagfile arguments first (FlagfilesFirst) and
 // parses. --helpfull still lists abseil's own flags too.
 //
+// RunMain: the whole main of a binary whose work is one absl::Status (vts-eval, vts-client, …):
+// parses as above, runs, and reports a failure as "NAME: status" on stderr with exit code 1.
+//
 // FlagfilesFirst: the command line with every --flagfile argument moved to the front, so that
 // abseil reads the files before the other flags and a flag given on the command line overrides
 // the file whatever the order of the two (abseil alone reads a flagfile where it stands, and
@@ -16,6 +19,7 @@
 
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 
 namespace vts {
@@ -23,6 +27,10 @@ namespace vts {
 // Returns the positional arguments, argv[0] first, as absl::ParseCommandLine does. Exits, as
 // abseil does, on --help and on an unknown or malformed flag.
 std::vector<char*> ParseCommandLine(int argc, char** argv, absl::string_view usage);
+
+// ParseCommandLine(argc, argv, usage), then run(): main's return value, 0 when it succeeded.
+int RunMain(absl::string_view name, int argc, char** argv, absl::string_view usage,
+            absl::Status (*run)());
 
 // Pointers into argv (argv[0] first); the vector's data() is an argv for absl::ParseCommandLine.
 std::vector<char*> FlagfilesFirst(int argc, char** argv);
