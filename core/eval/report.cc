@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -26,6 +27,19 @@ MeanSe Stats(const std::vector<double>& v) {
 }
 
 double MeanOf(const std::vector<double>& v) { return Stats(v).mean; }
+
+// The measures of the successful episodes (suffix "") or of all (suffix "_all") as NAME_mean and
+// NAME_se, suffixed; plan time's spread is reported as percentiles instead, so it has no _se.
+void PutMeasures(nlohmann::json& j, const std::string& suffix, const MeanSe& reward,
+                 const MeanSe& steps, const MeanSe& plan_ms, const MeanSe& particle_dist) {
+  j["reward_mean" + suffix] = reward.mean;
+  j["reward_se" + suffix] = reward.se;
+  j["steps_mean" + suffix] = steps.mean;
+  j["steps_se" + suffix] = steps.se;
+  j["plan_ms_mean" + suffix] = plan_ms.mean;
+  j["particle_dist_mean" + suffix] = particle_dist.mean;
+  j["particle_dist_se" + suffix] = particle_dist.se;
+}
 
 }  // namespace
 
@@ -77,23 +91,11 @@ nlohmann::json ToJson(const Summary& s, const std::vector<EpisodeResult>& episod
   j["successes"] = s.successes;
   j["success_rate"] = s.success_rate;
   j["success_rate_se"] = s.success_rate_se;
-  j["reward_mean"] = s.reward.mean;
-  j["reward_se"] = s.reward.se;
-  j["steps_mean"] = s.steps.mean;
-  j["steps_se"] = s.steps.se;
-  j["plan_ms_mean"] = s.plan_ms.mean;
+  PutMeasures(j, "", s.reward, s.steps, s.plan_ms, s.particle_dist);
+  PutMeasures(j, "_all", s.reward_all, s.steps_all, s.plan_ms_all, s.particle_dist_all);
   j["plan_ms_p50"] = s.plan_ms_p50;
   j["plan_ms_p90"] = s.plan_ms_p90;
   j["plan_ms_p99"] = s.plan_ms_p99;
-  j["particle_dist_mean"] = s.particle_dist.mean;
-  j["particle_dist_se"] = s.particle_dist.se;
-  j["reward_mean_all"] = s.reward_all.mean;
-  j["reward_se_all"] = s.reward_all.se;
-  j["steps_mean_all"] = s.steps_all.mean;
-  j["steps_se_all"] = s.steps_all.se;
-  j["plan_ms_mean_all"] = s.plan_ms_all.mean;
-  j["particle_dist_mean_all"] = s.particle_dist_all.mean;
-  j["particle_dist_se_all"] = s.particle_dist_all.se;
   j["trap_entries_mean"] = s.trap_entries_mean;
   nlohmann::json per_episode = nlohmann::json::array();
   for (const EpisodeResult& e : episodes) {
