@@ -24,11 +24,10 @@ import re
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.request
 
-from harness_common import TIMEOUT_SCALE, fail, free_port
+from harness_common import TIMEOUT_SCALE, fail, free_port, run_scenario
 
 
 EPISODES = 24  # per run, all concurrent: one session each
@@ -392,10 +391,7 @@ def main():
     parser.add_argument("--disturb_after", type=int, default=40,
                         help="decisions served before (and after) each disturbance")
     args = parser.parse_args()
-    os.makedirs(args.workdir or tempfile.gettempdir(), exist_ok=True)
-    workdir = tempfile.mkdtemp(prefix=args.scenario + ".", dir=args.workdir or None)
-    globals()["scenario_" + args.scenario](args, workdir)
-    print("PASS")
+    run_scenario(args, globals()["scenario_" + args.scenario])
 
 
 if __name__ == "__main__":

@@ -14,11 +14,10 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.request
 
-from harness_common import TIMEOUT_SCALE, fail, free_port
+from harness_common import TIMEOUT_SCALE, fail, free_port, run_scenario
 
 
 def run_rc(cmd, timeout=120, cwd=None):
@@ -727,10 +726,7 @@ def main():
                  "npm_cache"]:
         parser.add_argument("--" + flag, default="")
     args = parser.parse_args()
-    os.makedirs(args.workdir or tempfile.gettempdir(), exist_ok=True)
-    workdir = tempfile.mkdtemp(prefix=args.scenario + ".", dir=args.workdir or None)
-    globals()["scenario_" + args.scenario](args, workdir)
-    print("PASS")
+    run_scenario(args, globals()["scenario_" + args.scenario])
 
 
 if __name__ == "__main__":
