@@ -9,6 +9,8 @@ import sys
 
 import yaml
 
+from check_report import report
+
 
 def main():
     parser = argparse.ArgumentParser()
@@ -51,11 +53,7 @@ def main():
             mounts = [m for m in mounts if m.get("target") == "/opt/vts/models"]
             if not mounts or not mounts[0].get("read_only"):
                 failures.append(f"{name}: does not mount the models directory read-only")
-    for failure in failures:
-        print("FAIL:", failure)
-    if not failures:
-        print(f"ok: {len(services)} services")
-    return 1 if failures else 0
+    return report(failures, f"{len(services)} services")
 
 
 if __name__ == "__main__":

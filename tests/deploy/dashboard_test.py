@@ -8,6 +8,8 @@ import json
 import re
 import sys
 
+from check_report import report
+
 REQUIRED_VIEWS = {
     "latency percentiles": "histogram_quantile",
     "decisions per second": "vts_requests_total",
@@ -46,11 +48,7 @@ def main():
                    any(needle in t.get("expr", "") for t in p.get("targets", []))
                    for p in panels):
             failures.append(f"no '{view}' panel querying {needle}")
-    for failure in failures:
-        print("FAIL:", failure)
-    if not failures:
-        print(f"ok: {len(panels)} panels over {len(registered)} registered metrics")
-    return 1 if failures else 0
+    return report(failures, f"{len(panels)} panels over {len(registered)} registered metrics")
 
 
 if __name__ == "__main__":

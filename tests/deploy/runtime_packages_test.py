@@ -14,6 +14,8 @@ import re
 import subprocess
 import sys
 
+from check_report import report
+
 # Packages every Debian base image has (Essential/required), so the runtime stage needs not list.
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1"}
 
@@ -128,11 +130,8 @@ def main():
             elif package not in runtime:
                 failures.append(f"{binary}: {library} comes from '{package}', which stage "
                                 f"'{args.runtime_stage}' does not install")
-    for failure in failures:
-        print("FAIL:", failure)
-    if not failures:
-        print(f"ok: stage '{args.runtime_stage}' covers the libraries of {len(args.binaries)} binaries")
-    return 1 if failures else 0
+    return report(failures, f"stage '{args.runtime_stage}' covers the libraries of "
+                            f"{len(args.binaries)} binaries")
 
 
 if __name__ == "__main__":
