@@ -224,6 +224,22 @@ absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, 
   return widths;
 }
 
+absl::Status ReadNormalization(const nlohmann::json& normalization, const char* key, int size,
+                               float* out) {
+  const nlohmann::json& j = normalization;
+  if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != size) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("normalization.", key, " must be an array of ", size, " numbers"));
+  }
+  for (int k = 0; k < size; ++k) {
+    if (!j[key][k].is_number()) {
+      return absl::InvalidArgumentError(absl::StrCat("normalization.", key, " is not numeric"));
+    }
+    out[k] = j[key][k].get<float>();
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir) {
   std::error_code ec;
   if (!fs::is_directory(models_dir, ec)) {

@@ -58,6 +58,12 @@ absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& exp
 absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, const char* key,
                                             size_t min_size);
 
+// Their reading of their normalization constants: the array `key` of the manifest's
+// "normalization" object, exactly `size` numbers, into out[0..size); INVALID_ARGUMENT naming the
+// key otherwise.
+absl::Status ReadNormalization(const nlohmann::json& normalization, const char* key, int size,
+                               float* out);
+
 // Summary of one bundle found under a models directory.
 struct BundleInfo {
   std::string name;     // "<name>/<version>", relative to the models directory

@@ -137,16 +137,7 @@ absl::StatusOr<LightDarkNormalization> LightDarkNormalization::FromJson(const Js
       {"pixel_mean", n.pixel_mean, 3}, {"pixel_std", n.pixel_std, 3},
       {"state_mean", n.state_mean, 2}, {"state_scale", n.state_scale, 2}};
   for (const auto& [key, out, size] : fields) {
-    if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != size) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("normalization.", key, " must be an array of ", size, " numbers"));
-    }
-    for (int k = 0; k < size; ++k) {
-      if (!j[key][k].is_number()) {
-        return absl::InvalidArgumentError(absl::StrCat("normalization.", key, " is not numeric"));
-      }
-      out[k] = j[key][k].get<float>();
-    }
+    if (absl::Status s = ReadNormalization(j, key, size, out); !s.ok()) return s;
   }
   for (int k = 0; k < 3; ++k) {
     if (!(n.pixel_std[k] > 0)) return absl::InvalidArgumentError("pixel_std must be positive");

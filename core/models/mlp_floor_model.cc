@@ -26,21 +26,6 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-template <int N>
-absl::Status ReadVector(const Json& j, const char* key, Eigen::Matrix<float, N, 1>& out) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].size() != N) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("normalization.", key, " must be an array of ", N, " numbers"));
-  }
-  for (int k = 0; k < N; ++k) {
-    if (!j[key][k].is_number()) {
-      return absl::InvalidArgumentError(absl::StrCat("normalization.", key, " is not numeric"));
-    }
-    out[k] = j[key][k].get<float>();
-  }
-  return absl::OkStatus();
-}
-
 const std::vector<std::pair<const char*, const std::vector<int> FloorArchitecture::*>> kNets = {
     {"z_obs", &FloorArchitecture::z_obs},   {"z_joint", &FloorArchitecture::z_joint},
     {"p_obs", &FloorArchitecture::p_obs},   {"p_joint", &FloorArchitecture::p_joint},
@@ -167,10 +152,10 @@ Json FloorNormalization::ToJson() const {
 absl::StatusOr<FloorNormalization> FloorNormalization::FromJson(const Json& j) {
   if (!j.is_object()) return absl::InvalidArgumentError("manifest lacks a normalization object");
   FloorNormalization n;
-  for (absl::Status s : {ReadVector<2>(j, "state_mean", n.state_mean),
-                         ReadVector<2>(j, "state_scale", n.state_scale),
-                         ReadVector<4>(j, "obs_mean", n.obs_mean),
-                         ReadVector<4>(j, "obs_scale", n.obs_scale)}) {
+  for (absl::Status s : {ReadNormalization(j, "state_mean", 2, n.state_mean.data()),
+                         ReadNormalization(j, "state_scale", 2, n.state_scale.data()),
+                         ReadNormalization(j, "obs_mean", 4, n.obs_mean.data()),
+                         ReadNormalization(j, "obs_scale", 4, n.obs_scale.data())}) {
     if (!s.ok()) return s;
   }
   if ((n.state_scale.array() <= 0).any() || (n.obs_scale.array() <= 0).any()) {

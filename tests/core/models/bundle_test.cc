@@ -211,5 +211,28 @@ TEST_F(BundleTest, ListsABundleWhoseManifestDoesNotParse) {
               StatusIs(absl::StatusCode::kDataLoss));
 }
 
+// Both learned models read their normalization constants through ReadNormalization; a bad array
+// is refused naming its key, and `out` keeps what it held.
+TEST(ReadNormalizationTest, ReadsExactlySizeNumbers) {
+  const nlohmann::json j = {{"good", {0.5, -2}}, {"short", {1}}, {"text", {1, "x"}}, {"flat", 3}};
+  float out[2] = {7.0f, 7.0f};
+  ASSERT_THAT(ReadNormalization(j, "good", 2, out), IsOk());
+  EXPECT_EQ(out[0], 0.5f);
+  EXPECT_EQ(out[1], -2.0f);
+  float kept[2] = {7.0f, 7.0f};
+  EXPECT_THAT(ReadNormalization(j, "short", 2, kept),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("normalization.short must be an array of 2 numbers")));
+  EXPECT_THAT(ReadNormalization(j, "flat", 2, kept),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("normalization.flat")));
+  EXPECT_THAT(ReadNormalization(j, "missing", 2, kept),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("normalization.missing")));
+  EXPECT_EQ(kept[0], 7.0f);
+  EXPECT_EQ(kept[1], 7.0f);
+  EXPECT_THAT(ReadNormalization(j, "text", 2, kept),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("normalization.text is not numeric")));
+}
+
 }  // namespace
 }  // namespace vts::models
