@@ -5,9 +5,25 @@
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
 #include "core/domain/light_dark.h"
+#include "core/util/status_macros.h"
 
 namespace vts::domain {
 namespace {
+
+// Every extra trap in the domain's shape (`convert` is FloorDisc or LightDarkRect) appended to
+// `traps`; the first that does not convert is the error, naming extra_traps[i].
+template <typename Shape>
+absl::Status AddExtraTraps(const TaskOverrides& overrides,
+                           absl::StatusOr<Shape> (*convert)(const Region&, absl::string_view),
+                           std::vector<Shape>& traps) {
+  for (size_t i = 0; i < overrides.extra_traps.size(); ++i) {
+    absl::StatusOr<Shape> trap =
+        convert(overrides.extra_traps[i], absl::StrCat("extra_traps[", i, "]"));
+    if (!trap.ok()) return trap.status();
+    traps.push_back(*trap);
+  }
+  return absl::OkStatus();
+}
 
 absl::StatusOr<Disc> FloorDisc(const Region& r, absl::string_view what) {
   if (!r.is_disc()) {
@@ -26,11 +42,7 @@ absl::StatusOr<Disc> FloorDisc(const Region& r, absl::string_view what) {
 
 absl::StatusOr<std::unique_ptr<Domain>> MakeFloor(const TaskOverrides& overrides) {
   FloorTask task;
-  for (size_t i = 0; i < overrides.extra_traps.size(); ++i) {
-    auto disc = FloorDisc(overrides.extra_traps[i], absl::StrCat("extra_traps[", i, "]"));
-    if (!disc.ok()) return disc.status();
-    task.extra_traps.push_back(*disc);
-  }
+  VTS_RETURN_IF_ERROR(AddExtraTraps(overrides, FloorDisc, task.extra_traps));
   if (overrides.goal.has_value()) {
     auto disc = FloorDisc(*overrides.goal, "goal");
     if (!disc.ok()) return disc.status();
@@ -59,11 +71,7 @@ absl::StatusOr<std::unique_ptr<Domain>> MakeLightDark(const TaskOverrides& overr
                                                       ImageNoise noise) {
   LightDarkTask task;
   task.noise = noise;
-  for (size_t i = 0; i < overrides.extra_traps.size(); ++i) {
-    auto rect = LightDarkRect(overrides.extra_traps[i], absl::StrCat("extra_traps[", i, "]"));
-    if (!rect.ok()) return rect.status();
-    task.extra_traps.push_back(*rect);
-  }
+  VTS_RETURN_IF_ERROR(AddExtraTraps(overrides, LightDarkRect, task.extra_traps));
   if (overrides.goal.has_value()) {
     auto rect = LightDarkRect(*overrides.goal, "goal");
     if (!rect.ok()) return rect.status();
