@@ -5,6 +5,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "client/session_calls.h"
 #include "wire/proto_convert.h"
 #include "wire/status_convert.h"
 
@@ -16,12 +17,7 @@ RemoteController::RemoteController(std::shared_ptr<v1::PlannerService::StubInter
 
 RemoteController::~RemoteController() {
   if (session_id_.empty()) return;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-  v1::CloseSessionRequest req;
-  req.set_session_id(session_id_);
-  v1::CloseSessionResponse resp;
-  stub_->CloseSession(&ctx, req, &resp).ok();  // best effort: the server expires it otherwise
+  CloseSession(*stub_, session_id_, std::chrono::system_clock::now() + std::chrono::seconds(5));
 }
 
 absl::Status RemoteController::Reset(uint64_t seed) {
@@ -48,11 +44,8 @@ absl::Status RemoteController::Reset(uint64_t seed) {
 
 absl::StatusOr<eval::Decision> RemoteController::Decide(std::optional<int> executed_action,
                                                         const Observation& observation) {
-  v1::ObserveAndPlanRequest req;
-  req.set_session_id(session_id_);
-  if (executed_action.has_value()) req.set_executed_action(*executed_action);
-  req.set_expected_step(step_);
-  wire::ObservationToProto(observation, req.mutable_observation());
+  const v1::ObserveAndPlanRequest req =
+      DecisionRequest(session_id_, executed_action, step_, observation);
   v1::ObserveAndPlanResponse resp;
   const auto start = std::chrono::steady_clock::now();
   const grpc::Status status = WithRetries(

@@ -30,6 +30,7 @@
 #include "client/latency_histogram.h"
 #include "client/load_pacer.h"
 #include "client/retry.h"
+#include "client/session_calls.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/environment.h"
 #include "core/eval/report.h"
@@ -161,12 +162,8 @@ void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerSe
     int session_step = 0;
     ++episode;
     while (true) {
-      v1::ObserveAndPlanRequest req;
-      req.set_session_id(session);
-      if (executed.has_value()) req.set_executed_action(*executed);
-      // A retry after a lost reply is answered from the server's record, never applied twice.
-      req.set_expected_step(session_step);
-      wire::ObservationToProto(observation, req.mutable_observation());
+      const v1::ObserveAndPlanRequest req =
+          client::DecisionRequest(session, executed, session_step, observation);
       v1::ObserveAndPlanResponse resp;
       st = timed("ObserveAndPlan", [&] {
         grpc::ClientContext ctx;
@@ -187,14 +184,7 @@ void RunSession(int index, const vts::domain::Domain& domain, vts::v1::PlannerSe
     }
     if (!st.has_value()) break;
   }
-  if (!session.empty()) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(Deadline());
-    v1::CloseSessionRequest req;
-    req.set_session_id(session);
-    v1::CloseSessionResponse resp;
-    stub.CloseSession(&ctx, req, &resp).ok();
-  }
+  if (!session.empty()) client::CloseSession(stub, session, Deadline());
 }
 
 std::string HistogramPath(const std::string& json_path) {

@@ -1,9 +1,10 @@
-# Tests of client/ and of the service as a whole. remote_controller_test runs in-process; the
-# rest are process-level: service_harness.py starts the real vts-server on 127.0.0.1 (a free port
-# chosen by the server, read back from --port_file) and drives it with vts-client, vts-loadgen, the
-# Python package (installed into a fresh venv) and the Node.js client, and checks that SIGTERM
-# drains and exits 0; fleet_harness.py runs the replica fleet (below).
+# Tests of client/ and of the service as a whole. remote_controller_test and session_calls_test
+# run in-process; the rest are process-level: service_harness.py starts the real vts-server on
+# 127.0.0.1 (a free port chosen by the server, read back from --port_file) and drives it with
+# vts-client, vts-loadgen, the Python package (installed into a fresh venv) and the Node.js client,
+# and checks that SIGTERM drains and exits 0; fleet_harness.py runs the replica fleet (below).
 vts_add_test(remote_controller_test LIBS vts_client vts_server)
+vts_add_test(session_calls_test LIBS vts_client)
 vts_add_test(channel_test LIBS vts_client vts_channel vts_server)
 add_test(NAME client_links_no_server_code
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/links_no_server_test.py
