@@ -240,6 +240,31 @@ absl::Status ReadNormalization(const nlohmann::json& normalization, const char* 
   return absl::OkStatus();
 }
 
+absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const std::vector<int>& dims,
+                      Activation hidden, Mlp& mlp) {
+  for (size_t i = 0; i + 1 < dims.size(); ++i) {
+    const Tensor* layer[2] = {nullptr, nullptr};
+    const std::vector<int64_t> shapes[2] = {{dims[i + 1], dims[i]}, {dims[i + 1]}};
+    const char* parts[2] = {"weight", "bias"};
+    for (int k = 0; k < 2; ++k) {
+      const std::string name = absl::StrCat(net, ".", i, ".", parts[k]);
+      auto it = tensors.find(name);
+      if (it == tensors.end() || it->second.shape != shapes[k]) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "bundle lacks tensor ", name, " of shape ", absl::StrJoin(shapes[k], "x"),
+            " (the manifest's architecture)"));
+      }
+      layer[k] = &it->second;
+    }
+    const Activation act = i + 2 == dims.size() ? Activation::kNone : hidden;
+    if (absl::Status s = mlp.AddLayer(layer[0]->data, layer[1]->data, dims[i], dims[i + 1], act);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir) {
   std::error_code ec;
   if (!fs::is_directory(models_dir, ec)) {

@@ -17,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/models/mlp.h"
 
 namespace vts::models {
 
@@ -63,6 +64,12 @@ absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, 
 // key otherwise.
 absl::Status ReadNormalization(const nlohmann::json& normalization, const char* key, int size,
                                float* out);
+
+// Their building of one network from the weights: the layers "<net>.<i>.weight" [dims[i+1],
+// dims[i]] and "<net>.<i>.bias" [dims[i+1]] appended to `mlp`, every layer but the last (linear)
+// with `hidden`; INVALID_ARGUMENT naming a tensor that is missing or of another shape.
+absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const std::vector<int>& dims,
+                      Activation hidden, Mlp& mlp);
 
 // Summary of one bundle found under a models directory.
 struct BundleInfo {

@@ -41,20 +41,6 @@ const Tensor* Find(const TensorMap& t, const std::string& name, const std::vecto
   return &it->second;
 }
 
-absl::Status BuildMlp(const TensorMap& t, const std::string& net, const std::vector<int>& dims,
-                      Activation hidden, bool activate_last, Mlp& mlp) {
-  for (size_t i = 0; i + 1 < dims.size(); ++i) {
-    absl::Status s;
-    const Tensor* w = Find(t, absl::StrCat(net, ".", i, ".weight"), {dims[i + 1], dims[i]}, s);
-    const Tensor* b = w ? Find(t, absl::StrCat(net, ".", i, ".bias"), {dims[i + 1]}, s) : nullptr;
-    if (!b) return s;
-    const bool last = i + 2 == dims.size();
-    const Activation act = last && !activate_last ? Activation::kNone : hidden;
-    if (s = mlp.AddLayer(w->data, b->data, dims[i], dims[i + 1], act); !s.ok()) return s;
-  }
-  return absl::OkStatus();
-}
-
 // out[o, p] = Σ W[o, (c·k + ky)·k + kx] · in[c, y·s + ky − pad, x·s + kx − pad] + b[o], CHW.
 void Conv(const ConvLayer& l, const float* in, int side, bool relu, std::vector<float>& cols,
           std::vector<float>& out, int& out_side) {
@@ -127,13 +113,13 @@ absl::StatusOr<std::unique_ptr<LightDarkModel>> LightDarkModel::FromBundle(const
     in = arch->conv_channels[i];
   }
   for (absl::Status st :
-       {BuildMlp(t, "fc", arch->fc, Activation::kRelu, false, model->fc_),
-        BuildMlp(t, "z_obs", arch->z_obs, Activation::kRelu, false, model->z_obs_),
-        BuildMlp(t, "z_joint", arch->z_joint, Activation::kRelu, false, model->z_joint_),
-        BuildMlp(t, "p_obs", arch->p_obs, Activation::kRelu, false, model->p_obs_),
-        BuildMlp(t, "p_joint", arch->p_joint, Activation::kRelu, false, model->p_joint_),
-        BuildMlp(t, "p_heading", arch->p_heading, Activation::kRelu, false, model->p_heading_),
-        BuildMlp(t, "g_dec", arch->g_dec, Activation::kLeakyRelu, false, model->g_dec_)}) {
+       {BuildMlp(t, "fc", arch->fc, Activation::kRelu, model->fc_),
+        BuildMlp(t, "z_obs", arch->z_obs, Activation::kRelu, model->z_obs_),
+        BuildMlp(t, "z_joint", arch->z_joint, Activation::kRelu, model->z_joint_),
+        BuildMlp(t, "p_obs", arch->p_obs, Activation::kRelu, model->p_obs_),
+        BuildMlp(t, "p_joint", arch->p_joint, Activation::kRelu, model->p_joint_),
+        BuildMlp(t, "p_heading", arch->p_heading, Activation::kRelu, model->p_heading_),
+        BuildMlp(t, "g_dec", arch->g_dec, Activation::kLeakyRelu, model->g_dec_)}) {
     if (!st.ok()) return st;
   }
   const int f = arch->feature_dim();

@@ -31,29 +31,6 @@ const std::vector<std::pair<const char*, const std::vector<int> FloorArchitectur
     {"p_obs", &FloorArchitecture::p_obs},   {"p_joint", &FloorArchitecture::p_joint},
     {"g_dec", &FloorArchitecture::g_dec}};
 
-absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const std::vector<int>& dims,
-                      Activation hidden, Mlp& mlp) {
-  for (size_t i = 0; i + 1 < dims.size(); ++i) {
-    const std::string w = absl::StrCat(net, ".", i, ".weight"), b = absl::StrCat(net, ".", i, ".bias");
-    auto wi = tensors.find(w), bi = tensors.find(b);
-    if (wi == tensors.end() || bi == tensors.end()) {
-      return absl::InvalidArgumentError(absl::StrCat("bundle lacks tensor ", w, " or ", b));
-    }
-    const std::vector<int64_t> ws{dims[i + 1], dims[i]}, bs{dims[i + 1]};
-    if (wi->second.shape != ws || bi->second.shape != bs) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "tensor ", w, " does not have the shape the manifest's architecture implies (", dims[i + 1],
-          "x", dims[i], ")"));
-    }
-    const Activation act = (i + 2 == dims.size()) ? Activation::kNone : hidden;
-    if (absl::Status s = mlp.AddLayer(wi->second.data, bi->second.data, dims[i], dims[i + 1], act);
-        !s.ok()) {
-      return s;
-    }
-  }
-  return absl::OkStatus();
-}
-
 using domain::FloorPositioning;
 
 float SeenY(bool fold, float x, float y) { return fold ? FoldedFloorY(x, y) : y; }
