@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ ParticleSet CorridorRoot() {
 }
 
 // 100 equally weighted particles drawn from Floor Positioning's prior (seed 9).
-ParticleSet FloorRoot(const domain::FloorPositioning& floor) {
+ParticleSet FloorRoot(const domain::FloorPositioning& floor = domain::FloorPositioning()) {
   Rng init(9);
   ParticleSet root;
   floor.SampleInitialStates(init, 100, root.states);
@@ -91,24 +92,33 @@ TEST(PftDpwTest, SameSeedSamePlanOnFloorPositioning) {
   }
 }
 
-TEST(PftDpwTest, NoAllocationPerSimulation) {
+// Heap allocations of a 50-query and of a 400-query plan on `threads` search threads, after a
+// first plan has warmed the workspace (and started its thread team).
+std::pair<long, long> AllocationsOf50And400Queries(int threads) {
   domain::FloorPositioning floor;
   models::FloorOracleModel oracle;
   PlannerOptions options;
   options.max_queries = 400;
+  options.threads = threads;
   PftDpwPlanner planner(floor, oracle, options);
   const ParticleSet root = FloorRoot(floor);
   PlannerWorkspace ws;
   Rng rng(3);
-  ASSERT_THAT(planner.Plan(root, rng, StopCondition(), ws), IsOk());  // warms the workspace
+  EXPECT_THAT(planner.Plan(root, rng, StopCondition(), ws), IsOk());
   auto count = [&](int64_t queries) {
     const long before = g_allocations.load();
     auto r = planner.Plan(root, rng, StopCondition::Queries(queries), ws);
     EXPECT_THAT(r, IsOk());
     return g_allocations.load() - before;
   };
+  const long fifty = count(50);
+  return {fifty, count(400)};
+}
+
+TEST(PftDpwTest, NoAllocationPerSimulation) {
   // The allocations left (the result's statistics) do not grow with the number of simulations.
-  EXPECT_EQ(count(50), count(400));
+  const auto [fifty, four_hundred] = AllocationsOf50And400Queries(1);
+  EXPECT_EQ(fifty, four_hundred);
 }
 
 TEST(PftDpwTest, TimeBudgetCutsTheSearchShort) {
@@ -220,15 +230,6 @@ TEST(PftDpwTest, MaxBackupValuesAMoveByItsBestContinuation) {
   EXPECT_LE(best.root_actions[0].q, 49.5 + 1e-9);
 }
 
-ParticleSet FloorRoot() {
-  domain::FloorPositioning floor;
-  Rng init(9);
-  ParticleSet root;
-  floor.SampleInitialStates(init, 100, root.states);
-  root.weights.setConstant(100, 0.01f);
-  return root;
-}
-
 void ExpectSamePlan(const PlanResult& a, const PlanResult& b) {
   EXPECT_EQ(a.action, b.action);
   EXPECT_EQ(a.queries, b.queries);
@@ -299,23 +300,8 @@ TEST(PftDpwTest, OneThreadIsTheSerialSearch) {
 }
 
 TEST(PftDpwTest, ParallelSearchDoesNotAllocatePerSimulation) {
-  domain::FloorPositioning floor;
-  models::FloorOracleModel oracle;
-  PlannerOptions options;
-  options.max_queries = 400;
-  options.threads = 2;
-  PftDpwPlanner planner(floor, oracle, options);
-  const ParticleSet root = FloorRoot();
-  PlannerWorkspace ws;
-  Rng rng(3);
-  ASSERT_THAT(planner.Plan(root, rng, StopCondition(), ws), IsOk());  // starts the team
-  auto count = [&](int64_t queries) {
-    const long before = g_allocations.load();
-    auto r = planner.Plan(root, rng, StopCondition::Queries(queries), ws);
-    EXPECT_THAT(r, IsOk());
-    return g_allocations.load() - before;
-  };
-  EXPECT_EQ(count(50), count(400));
+  const auto [fifty, four_hundred] = AllocationsOf50And400Queries(2);
+  EXPECT_EQ(fifty, four_hundred);
 }
 
 TEST(PlannerOptionsTest, ValidateNamesTheField) {
