@@ -42,6 +42,15 @@ ABSL_FLAG(std::optional<double>, max_backup, std::nullopt,
 ABSL_FLAG(std::optional<bool>, reward_ordered_widening, std::nullopt,
           "planner: action widening tries the untried actions of best expected immediate reward "
           "first (default: the bundle's agent_defaults, true for lightdark/v4, else false)");
+ABSL_FLAG(std::optional<int>, hold_goal_particles, std::nullopt,
+          "filter: 1 holds particles whose move reaches the goal, 0 drops them (default: the "
+          "bundle's agent_defaults, 1 for floor/v2 and v3, else 0)");
+ABSL_FLAG(std::optional<bool>, mirrored_start, std::nullopt,
+          "filter: half the start particles mirror the other half (default: the bundle's "
+          "agent_defaults, true for floor/v3, else false)");
+ABSL_FLAG(std::optional<double>, reseed_below, std::nullopt,
+          "filter: re-seed the belief from P(o) when Z's best score among its particles is below "
+          "this (default: the bundle's agent_defaults, -2.5 for floor/v3, else never)");
 ABSL_FLAG(std::optional<double>, roughening, std::nullopt,
           "filter: std. dev. of the jitter on resampled particles, state units (default: the "
           "bundle's agent_defaults, 0.05 for lightdark/v4, else 0)");
@@ -94,6 +103,12 @@ absl::Status Run() {
   options.planner.reward_ordered_widening = absl::GetFlag(FLAGS_reward_ordered_widening)
                                                 .value_or(options.planner.reward_ordered_widening);
   options.filter.roughening = absl::GetFlag(FLAGS_roughening).value_or(options.filter.roughening);
+  options.filter.hold_goal_particles =
+      absl::GetFlag(FLAGS_hold_goal_particles).value_or(options.filter.hold_goal_particles);
+  options.filter.mirrored_start =
+      absl::GetFlag(FLAGS_mirrored_start).value_or(options.filter.mirrored_start);
+  options.filter.reseed_below =
+      absl::GetFlag(FLAGS_reseed_below).value_or(options.filter.reseed_below);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
   options.planner.threads = absl::GetFlag(FLAGS_threads);
@@ -172,6 +187,9 @@ absl::Status Run() {
                              {"min_proposals", options.filter.min_proposals},
                              {"reward_ordered_widening", options.planner.reward_ordered_widening},
                              {"roughening", options.filter.roughening},
+                             {"hold_goal_particles", options.filter.hold_goal_particles},
+                             {"mirrored_start", options.filter.mirrored_start},
+                             {"reseed_below", options.filter.reseed_below},
                              {"jobs", jobs},
                              {"threads", options.planner.threads},
                              {"runner", "vts-eval"}};

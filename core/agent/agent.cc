@@ -31,6 +31,11 @@ absl::StatusOr<std::unique_ptr<Agent>> Agent::Create(
                                                    domain->spec().name, "'"));
   }
   VTS_RETURN_IF_ERROR(options.Validate());
+  if (StateMatrix none(0, domain->spec().state_dim);
+      options.filter.mirrored_start && !domain->Mirror(none)) {
+    return absl::InvalidArgumentError(absl::StrCat("filter mirrored_start: domain '",
+                                                   domain->spec().name, "' has no mirror symmetry"));
+  }
   return std::unique_ptr<Agent>(new Agent(std::move(domain), std::move(model), options));
 }
 

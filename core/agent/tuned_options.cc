@@ -60,6 +60,8 @@ const Fields<belief::FilterOptions>& FilterFields() {
       {"min_proposals", Field(&F::min_proposals)},
       {"hold_goal_particles", Field(&F::hold_goal_particles)},
       {"roughening", Field(&F::roughening)},
+      {"mirrored_start", Field(&F::mirrored_start)},
+      {"reseed_below", Field(&F::reseed_below)},
   };
   return *fields;
 }

@@ -5,7 +5,8 @@
 // domain. The shipped lightdark/v3 carries max_backup 0.75 and min_proposals 3
 // (docs/lightdark-learned.md, "Backups" and "Proposals"), lightdark/v4 those plus
 // reward_ordered_widening and roughening ("Traps"); floor/v1 carries none, keeping the
-// spec's mean backup (docs/learned-models.md); floor/v2 carries hold_goal_particles 1. Tools and the server start from these and then
+// spec's mean backup (docs/learned-models.md); floor/v2 carries hold_goal_particles 1, floor/v3
+// that plus mirrored_start and reseed_below -2.5. Tools and the server start from these and then
 // apply the caller's flags or settings.
 //
 // The manifest section, every key optional, named as the option fields:
@@ -14,7 +15,7 @@
 //          observation_widening_k, observation_widening_alpha, particles_per_node, max_depth,
 //          max_backup, reward_ordered_widening (true/false); filter: num_particles,
 //          resample_every, proposal_fraction, proposal_decay, min_proposals,
-//          hold_goal_particles, roughening.
+//          hold_goal_particles, roughening, mirrored_start (true/false), reseed_below.
 #pragma once
 
 #include <string>

@@ -1,6 +1,8 @@
 #include "core/belief/particle_filter.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "core/util/weighted_draw.h"
@@ -33,6 +35,10 @@ absl::Status FilterOptions::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "filter hold_goal_particles is ", hold_goal_particles, "; must be 0 or 1"));
   }
+  if (std::isnan(reseed_below) || reseed_below == std::numeric_limits<double>::infinity()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "filter reseed_below is ", reseed_below, "; must be a number or -inf (never)"));
+  }
   if (!(roughening >= 0.0 && roughening <= 1.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("filter roughening is ", roughening, "; must be in [0, 1]"));
@@ -46,7 +52,13 @@ ParticleFilter::ParticleFilter(const domain::Domain& domain, const models::Obser
 
 ParticleBelief ParticleFilter::Initialize(Rng& rng) const {
   ParticleBelief belief;
-  domain_.SampleInitialStates(rng, options_.num_particles, belief.particles.states);
+  StateMatrix& states = belief.particles.states;
+  domain_.SampleInitialStates(rng, options_.num_particles, states);
+  if (options_.mirrored_start) {
+    const int half = options_.num_particles / 2;
+    states.bottomRows(half) = states.topRows(half);
+    domain_.Mirror(states.bottomRows(half));
+  }
   belief.particles.weights.resize(options_.num_particles);
   belief.particles.SetUniformWeights();
   return belief;
@@ -55,6 +67,14 @@ ParticleBelief ParticleFilter::Initialize(Rng& rng) const {
 bool ParticleFilter::Reweight(const Features& features, ParticleBelief& belief) const {
   Eigen::VectorXf scores;
   model_.Density(features, belief.particles.states, scores);
+  float best_score = -std::numeric_limits<float>::infinity();
+  for (int i = 0; i < scores.size(); ++i) {
+    if (belief.particles.weights[i] > 0.0f) best_score = std::max(best_score, scores[i]);
+  }
+  if (best_score < options_.reseed_below) {
+    belief.particles.SetUniformWeights();
+    return false;
+  }
   Eigen::VectorXf log_weights = belief.particles.weights.array().log().matrix();
   ApplyLikelihood(options_.likelihood_rule, scores, log_weights);
   const bool ok = NormalizeLogWeights(log_weights);

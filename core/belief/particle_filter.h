@@ -9,6 +9,8 @@
 // thread safe; scratch buffers are per call.
 #pragma once
 
+#include <limits>
+
 #include "absl/status/status.h"
 #include "core/belief/likelihood_rule.h"
 #include "core/belief/particle_belief.h"
@@ -37,6 +39,20 @@ struct FilterOptions {
   // With deterministic dynamics resampling leaves a few distinct states, a belief far narrower
   // than its error, and the planner then walks along a trap's edge it believes clear.
   double roughening = 0.0;
+  // Half the start particles are the mirror images (Domain::Mirror) of the other half, so that a
+  // symmetry the observations cannot tell apart stays exactly even in the belief. Floor's two
+  // floors read the same everywhere the start distribution has mass; 100 independent draws put
+  // more of the few particles that match the first observation on one floor, and with floor/v2's
+  // floor-blind Z nothing corrects that split before the agent reaches a wall band: it heads for
+  // the goal of the wrong floor, which is the trap of the right one. Needs a domain with a mirror.
+  bool mirrored_start = false;
+  // The belief counts as depleted (and is re-seeded from P(o)) when Z's best score among its
+  // particles with weight is below this (the score is the log density ratio; -inf, the default,
+  // never). The likelihood rules normalize weights within the belief, so a belief whose every
+  // particle the observation rules out keeps its weights and is never depleted otherwise: with
+  // hold_goal_particles, a belief held on a goal's doorstep while the truth stands against a wall
+  // (every particle scoring -4 to -75 where the truth scores +0.6) stays there for good.
+  double reseed_below = -std::numeric_limits<double>::infinity();
   LikelihoodRule likelihood_rule = LikelihoodRule::kDensityRatio;
 
   absl::Status Validate() const;
@@ -49,10 +65,12 @@ class ParticleFilter {
 
   const FilterOptions& options() const { return options_; }
 
-  // A fresh belief: num_particles draws from the domain's start distribution, uniform weights.
+  // A fresh belief: num_particles draws from the domain's start distribution (the second half
+  // mirrored with mirrored_start), uniform weights.
   ParticleBelief Initialize(Rng& rng) const;
 
-  // Measurement update. Returns false (and leaves weights uniform) on particle depletion.
+  // Measurement update. Returns false (and leaves weights uniform) on particle depletion: no
+  // particle with a finite weight, or none scoring reseed_below or more.
   bool Reweight(const Features& features, ParticleBelief& belief) const;
 
   // Number of particles P contributes when resampling at `step`: ⌊fraction·N·decay^step⌋.

@@ -108,6 +108,15 @@ class Domain {
     }
   }
 
+  // [optional] A mirror symmetry for belief::FilterOptions::mirrored_start: maps every row of
+  // `states` in place to its mirror image under a map that takes the start distribution onto
+  // itself and under which the sensor reads the same wherever the start distribution has mass.
+  // Returns false, changing nothing, when the domain has none (the default).
+  virtual bool Mirror(Eigen::Ref<StateMatrix> states) const {
+    (void)states;
+    return false;
+  }
+
   // [optional] How far a belief's mean state is from the true state (the evaluation's particle
   // distance). Domains with known state components (a heading) leave them out.
   virtual double BeliefError(StateRow belief_mean, StateRow true_state) const {

@@ -33,6 +33,13 @@ void FloorPositioning::SampleInitialStates(Rng& rng, int n, StateMatrix& out) co
   }
 }
 
+bool FloorPositioning::Mirror(Eigen::Ref<StateMatrix> states) const {
+  for (Eigen::Index i = 0; i < states.rows(); ++i) {
+    states(i, 1) += IsUpperFloor(states(i, 1)) ? -kMiddleWall : kMiddleWall;
+  }
+  return true;
+}
+
 Eigen::VectorXf FloorPositioning::ActionVector(int action) const {
   return Eigen::Vector2f(static_cast<float>(kStep * kCompass[action][0]),
                          static_cast<float>(kStep * kCompass[action][1]));

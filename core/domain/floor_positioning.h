@@ -60,6 +60,8 @@ class FloorPositioning final : public Domain {
   bool IsTerminal(StateRow state) const override;
   absl::Status ValidateObservation(const Observation& observation) const override;
   int GreedyAction(const ParticleSet& belief) const override;
+  // The other floor: (x, y) ↔ (x, y ± 0.5). Every start state lies where the floors look alike.
+  bool Mirror(Eigen::Ref<StateMatrix> states) const override;
 
   // Noise-free wall distances [left, down, right, up] from (x, y). A short wall counts only
   // strictly inside its band and strictly to one side (a point on it sees past it); the middle

@@ -177,12 +177,39 @@ TYPED_TEST_P(DomainConformance, BeliefErrorIsZeroAtTheTruth) {
   EXPECT_GE(this->domain_->BeliefError(s.row(0), s.row(1)), 0.0);
 }
 
+// A domain with a mirror (FilterOptions::mirrored_start) maps starts to starts the sensor cannot
+// tell apart, and mirroring twice is the identity.
+TYPED_TEST_P(DomainConformance, MirrorKeepsStartsAndWhatTheSensorReads) {
+  const StateMatrix starts = this->Starts(43);
+  StateMatrix mirrored = starts;
+  if (!this->domain_->Mirror(mirrored)) {
+    EXPECT_EQ(mirrored, starts) << "a domain without a mirror changes nothing";
+    return;
+  }
+  StateMatrix back = mirrored;
+  ASSERT_TRUE(this->domain_->Mirror(back));
+  for (int i = 0; i < starts.rows(); ++i) {
+    EXPECT_TRUE(back.row(i).isApprox(starts.row(i), 1e-6f)) << "start " << i;
+    EXPECT_TRUE((mirrored.row(i).transpose().array() >= this->spec_.state_lower.array()).all() &&
+                (mirrored.row(i).transpose().array() <= this->spec_.state_upper.array()).all())
+        << "mirror of start " << i << " = " << mirrored.row(i);
+    Rng a(i), b(i);
+    const Observation seen = this->domain_->Sense(starts.row(i), a);
+    const Observation image = this->domain_->Sense(mirrored.row(i), b);
+    ASSERT_EQ(seen.values.size(), image.values.size());
+    for (size_t k = 0; k < seen.values.size(); ++k) {
+      EXPECT_NEAR(seen.values[k], image.values[k], 1e-5) << "start " << i << ", value " << k;
+    }
+    EXPECT_EQ(seen.pixels, image.pixels) << "start " << i;
+  }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(DomainConformance, SpecIsConsistent,
                             InitialStatesHaveTheStateShapeLieInBoundsAndRepeatUnderASeed,
                             TransitionKeepsShapesIsDeterministicAndMayAlias,
                             StepMovesLikeTransition, SensedObservationsAreValidAndRepeatUnderASeed,
                             RejectsMisshapenObservationsAndStaysUnchanged,
                             RolloutValueIsFiniteAndRepeatsUnderASeed, GreedyActionIsAnAction,
-                            BeliefErrorIsZeroAtTheTruth);
+                            BeliefErrorIsZeroAtTheTruth, MirrorKeepsStartsAndWhatTheSensorReads);
 
 }  // namespace vts::testing

@@ -107,6 +107,16 @@ TEST(AgentTest, CreateValidates) {
   EXPECT_THAT(agent->Plan(StopCondition(), ws, &bad),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("max_depth")));
   EXPECT_EQ(agent->options().planner.max_depth, 10);
+  // A mirrored start needs a domain with a mirror: Floor has one, the test corridor not.
+  AgentOptions mirrored;
+  mirrored.filter.mirrored_start = true;
+  EXPECT_THAT(Agent::Create(std::make_shared<domain::FloorPositioning>(),
+                            std::make_shared<models::FloorOracleModel>(), mirrored),
+              IsOk());
+  EXPECT_THAT(Agent::Create(std::make_shared<vts::testing::Corridor>(),
+                            std::make_shared<vts::testing::CorridorModel>(), mirrored),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("mirrored_start: domain 'corridor' has no mirror symmetry")));
 }
 
 // Drives `agent` one step: observe the given wall distances, then plan.

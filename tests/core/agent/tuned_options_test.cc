@@ -4,6 +4,7 @@
 #include "core/agent/tuned_options.h"
 
 #include <fstream>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -73,6 +74,23 @@ TEST(TunedAgentOptionsTest, ShippedFloorV2HoldsGoalParticlesAndIsOtherwiseThePap
   EXPECT_EQ(tuned->planner.max_queries, 100);
 }
 
+TEST(TunedAgentOptionsTest, ShippedFloorV3AddsTheMirroredStartAndTheReseedFloor) {
+  absl::StatusOr<AgentOptions> tuned = TunedAgentOptions(ShippedDefaults("floor/v3"), "v3");
+  ASSERT_TRUE(tuned.ok()) << tuned.status();
+  EXPECT_EQ(tuned->filter.hold_goal_particles, 1);
+  EXPECT_TRUE(tuned->filter.mirrored_start);
+  EXPECT_EQ(tuned->filter.reseed_below, -2.5);
+  EXPECT_EQ(tuned->planner.max_backup, 0.0);
+  EXPECT_EQ(tuned->planner.max_queries, 100);
+  // Every other bundle keeps the spec's start and never re-seeds a belief that has weights.
+  for (const char* other : {"floor/v1", "floor/v2", "lightdark/v4"}) {
+    tuned = TunedAgentOptions(ShippedDefaults(other), other);
+    ASSERT_TRUE(tuned.ok()) << tuned.status();
+    EXPECT_FALSE(tuned->filter.mirrored_start) << other;
+    EXPECT_EQ(tuned->filter.reseed_below, -std::numeric_limits<double>::infinity()) << other;
+  }
+}
+
 TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
   const Json defaults = {
       {"planner",
@@ -83,7 +101,7 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
       {"filter",
        {{"num_particles", 60}, {"resample_every", 2}, {"proposal_fraction", 0.25},
         {"proposal_decay", 0.5}, {"min_proposals", 1}, {"hold_goal_particles", 1},
-        {"roughening", 0.05}}}};
+        {"roughening", 0.05}, {"mirrored_start", true}, {"reseed_below", -3.5}}}};
   absl::StatusOr<AgentOptions> o = TunedAgentOptions(defaults, "b");
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->planner.max_queries, 7);
@@ -103,6 +121,8 @@ TEST(TunedAgentOptionsTest, EveryListedKeyReachesItsField) {
   EXPECT_EQ(o->filter.min_proposals, 1);
   EXPECT_EQ(o->filter.hold_goal_particles, 1);
   EXPECT_EQ(o->filter.roughening, 0.05);
+  EXPECT_TRUE(o->filter.mirrored_start);
+  EXPECT_EQ(o->filter.reseed_below, -3.5);
 }
 
 TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
@@ -123,6 +143,7 @@ TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
   refused({{"planner", {{"max_queries", 0}}}}, "max_queries is 0");
   refused({{"planner", {{"reward_ordered_widening", 1}}}}, "planner.reward_ordered_widening is 1");
   refused({{"filter", {{"roughening", true}}}}, "filter.roughening is true");
+  refused({{"filter", {{"mirrored_start", 1}}}}, "filter.mirrored_start is 1");
   refused({{"filter", {{"roughening", 2.0}}}}, "roughening is 2");
 }
 

@@ -1,5 +1,6 @@
 #include "core/belief/particle_filter.h"
 
+#include <cmath>
 #include <limits>
 
 #include <gmock/gmock.h>
@@ -198,6 +199,57 @@ TEST_F(ParticleFilterTest, HoldGoalParticlesKeepsThemWhereTheyWere) {
   EXPECT_FLOAT_EQ(b.particles.states(1, 0), 1.97f);
 }
 
+TEST_F(ParticleFilterTest, MirroredStartPairsEachParticleWithItsOtherFloorImage) {
+  FilterOptions options;
+  options.mirrored_start = true;
+  const ParticleFilter mirrored(floor_, oracle_, options);
+  Rng rng(3), same(3);
+  const ParticleBelief b = mirrored.Initialize(rng);
+  const ParticleBelief plain = filter_.Initialize(same);
+  ASSERT_EQ(b.particles.size(), 100);
+  int upper = 0;
+  for (int i = 0; i < 50; ++i) {
+    // The first half is the plain draw; particle i + 50 is particle i on the other floor.
+    EXPECT_EQ(b.particles.states.row(i), plain.particles.states.row(i));
+    EXPECT_FLOAT_EQ(b.particles.states(i + 50, 0), b.particles.states(i, 0));
+    EXPECT_FLOAT_EQ(std::abs(b.particles.states(i + 50, 1) - b.particles.states(i, 1)), 0.5f);
+    upper += domain::FloorPositioning::IsUpperFloor(b.particles.states(i, 1)) +
+             domain::FloorPositioning::IsUpperFloor(b.particles.states(i + 50, 1));
+  }
+  EXPECT_EQ(upper, 50);  // exactly even, where 100 independent draws are not
+  EXPECT_FLOAT_EQ(b.particles.weights[99], 0.01f);
+}
+
+// The oracle's score is the log-density of the sensor noise: about +4.4 per coordinate at the
+// true distances, -inf far from them. A belief that scores below reseed_below counts as depleted.
+TEST_F(ParticleFilterTest, ReseedBelowDepletesABeliefTheObservationRulesOut) {
+  ParticleBelief b;
+  b.particles.Resize(2, 2);
+  b.particles.states << 1.0f, 0.25f, 1.1f, 0.25f;  // distances [1, .25, 1, .25] and [1.1, .25, .9, .25]
+  b.particles.weights << 0.5f, 0.5f;
+  Features o(4);
+  o << 1.0f, 0.25f, 1.0f, 0.25f;  // exactly what (1, 0.25) reads
+  Eigen::VectorXf scores;
+  oracle_.Density(o, b.particles.states, scores);
+  FilterOptions options;
+  options.reseed_below = scores[0] - 1.0;  // the first particle passes
+  ParticleBelief kept = b;
+  EXPECT_TRUE(ParticleFilter(floor_, oracle_, options).Reweight(o, kept));
+  EXPECT_GT(kept.particles.weights[0], 0.99f);
+  options.reseed_below = scores[0] + 1.0;  // no particle does
+  ParticleBelief lost = b;
+  lost.particles.weights << 0.9f, 0.1f;
+  EXPECT_FALSE(ParticleFilter(floor_, oracle_, options).Reweight(o, lost));
+  EXPECT_FLOAT_EQ(lost.particles.weights[0], 0.5f);  // uniform, as on depletion
+  EXPECT_EQ(lost.particles.states, b.particles.states);
+  // A particle without weight (dropped at the goal) does not count as explaining it.
+  ASSERT_LT(scores[1], scores[0] - 10.0f);  // 0.1 off in two distances: about -100
+  options.reseed_below = (scores[0] + scores[1]) / 2;
+  ParticleBelief only_second = b;
+  only_second.particles.weights << 0.0f, 1.0f;
+  EXPECT_FALSE(ParticleFilter(floor_, oracle_, options).Reweight(o, only_second));
+}
+
 TEST_F(ParticleFilterTest, ReseedDrawsEveryParticleFromTheProposer) {
   Rng rng(8);
   ParticleBelief b = filter_.Initialize(rng);
@@ -220,6 +272,16 @@ TEST(FilterOptionsTest, Validate) {
   o.hold_goal_particles = 2;
   EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
                                      ::testing::HasSubstr("hold_goal_particles")));
+  o = FilterOptions{};
+  EXPECT_TRUE(o.Validate().ok());  // reseed_below -inf: never
+  o.reseed_below = -2.5;
+  EXPECT_TRUE(o.Validate().ok());
+  o.reseed_below = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                     ::testing::HasSubstr("reseed_below is nan")));
+  o.reseed_below = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(o.Validate(), StatusIs(absl::StatusCode::kInvalidArgument,
+                                     ::testing::HasSubstr("reseed_below is inf")));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "core/domain/floor_positioning.h"
 
+#include <array>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -52,6 +54,27 @@ TEST(FloorPositioningTest, WallBands) {
   EXPECT_TRUE(FloorPositioning::InWallBand(0.95f));
   EXPECT_FALSE(FloorPositioning::InWallBand(0.25f));
   EXPECT_FALSE(FloorPositioning::InWallBand(0.75f));
+}
+
+// The mirror swaps the floors; the sensor reads the same at a state and its image wherever the
+// floors look alike, which covers the start box x ∈ [0.8, 1.2], y ∈ (0.1, 0.4) ∪ (0.6, 0.9).
+TEST(FloorPositioningTest, MirrorSwapsTheFloorsWhereTheyLookAlike) {
+  FloorPositioning floor;
+  StateMatrix s(3, 2);
+  s << 1.0f, 0.2f, 0.9f, 0.85f, 1.2f, 0.5f;
+  ASSERT_TRUE(floor.Mirror(s));
+  EXPECT_FLOAT_EQ(s(0, 1), 0.7f);
+  EXPECT_FLOAT_EQ(s(1, 1), 0.35f);
+  EXPECT_FLOAT_EQ(s(2, 1), 0.0f);  // y = 0.5 counts as the upper floor
+  EXPECT_FLOAT_EQ(s(1, 0), 0.9f);  // x is kept
+  // Inside the box (its edges touch the bands, where a short wall counts or not by a float ulp).
+  for (float x : {0.8f, 1.0f, 1.2f}) {
+    for (float y : {0.11f, 0.25f, 0.39f}) {
+      const std::array<float, 4> lower = FloorPositioning::WallDistances(x, y);
+      const std::array<float, 4> upper = FloorPositioning::WallDistances(x, y + 0.5f);
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(lower[k], upper[k], 1e-6) << x << ", " << y << ", " << k;
+    }
+  }
 }
 
 TEST(FloorPositioningTest, CollisionsWithBoxMiddleWallAndShortWalls) {
