@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Anytime curves (docs/anytime.md): vts-eval swept over the per-decision time budget and, beside
-# it, over the query count, for Floor (floor/v1), Light-Dark (lightdark/v3) and Light-Dark with
+# it, over the query count, for Floor (floor/v3), Light-Dark (lightdark/v4) and Light-Dark with
 # spurious traps, on 1 and 2 search threads. Every run uses the same seeds. Writes, under OUT:
 #   raw/<case>.json           the vts-eval reports
 #   anytime-budget.tsv, anytime-queries.tsv   one row per run
@@ -26,9 +26,9 @@ mkdir -p "$out/raw"
 
 case_flags() {
   case "$1" in
-    floor) echo "--domain floor --model_dir models/floor/v1" ;;
-    lightdark) echo "--domain lightdark --model_dir models/lightdark/v3" ;;
-    traps) echo "--domain lightdark --model_dir models/lightdark/v3 --spurious_traps" ;;
+    floor) echo "--domain floor --model_dir models/floor/v3" ;;
+    lightdark) echo "--domain lightdark --model_dir models/lightdark/v4" ;;
+    traps) echo "--domain lightdark --model_dir models/lightdark/v4 --spurious_traps" ;;
     *) echo "unknown case '$1' (floor, lightdark, traps)" >&2; exit 2 ;;
   esac
 }
@@ -57,7 +57,7 @@ echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/load.txt"
 /usr/bin/python3 - "$out" "$cases" "$threads" "$budgets" "$queries" <<'EOF'
 import json, sys
 out, cases, threads, budgets, queries = sys.argv[1], *[a.split() for a in sys.argv[2:]]
-names = {"floor": "floor/v1", "lightdark": "lightdark/v3", "traps": "lightdark/v3 traps"}
+names = {"floor": "floor/v3", "lightdark": "lightdark/v4", "traps": "lightdark/v4 traps"}
 cols = ["domain", "threads", "{x}", "success", "success_se", "reward", "reward_se", "steps",
         "steps_se", "plan_p50_ms", "plan_p90_ms"]
 md = []

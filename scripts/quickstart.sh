@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the main job through the service, as a user would:
 # vts-server on the shipped models, vts-client playing EPISODES (default 100) seeded Floor
-# Positioning episodes as remote sessions on the default bundle (floor/v1, or
+# Positioning episodes as remote sessions on the default bundle (floor/v3, or
 # MODEL=floor/<version>), pictures of the first one, then SIGTERM (the server drains, exits 0).
-# floor/v2 is not the default: docs/learned-models.md, "Trap entries".
+# Why floor/v3 is the default: docs/learned-models.md, "floor/v3".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 scripts/build.sh
-MODEL=${MODEL:-floor/v1}
+MODEL=${MODEL:-floor/v3}
 [ "$MODEL" = floor/oracle ] || [ -d "models/$MODEL" ] ||
   { echo "no bundle models/$MODEL; falling back to the oracle"; MODEL=floor/oracle; }
 mkdir -p out

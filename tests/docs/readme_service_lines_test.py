@@ -111,7 +111,7 @@ def main():
 
     expected = {
         "vts-health's SERVING line": r"(?m)^SERVING$",
-        "vts-client's remote episodes on floor/v1": r"floor vts/floor/v1 \(remote\)",
+        "vts-client's remote episodes on floor/v3": r"floor vts/floor/v3 \(remote\)",
         "every remote episode reaching its goal": r"(\d+)/\1 succeeded",
         "the Python client's episode": r"episode 0: reached the goal in \d+ steps",
     }
