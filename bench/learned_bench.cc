@@ -1,21 +1,27 @@
-// Benchmarks of the learned Floor model's inference on the shipped bundle (models/floor/v1):
-// Z (Density) for 100 particles, P (Propose) of 100 particles, G (Generate, one imagined
-// observation encoded), Encode, and one full planning decision (Plan with 100 queries).
+// Benchmarks of the learned Floor model's inference on the default bundle (models/floor/v3, whose
+// weights are v1's): Z (Density) for 100 particles, P (Propose) of 100 particles, G (Generate,
+// one imagined observation encoded), Encode, and one full planning decision (Plan with 100
+// queries from the first observation's belief).
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/floor_positioning.h"
 #include "core/models/model_loader.h"
 
 namespace vts::models {
 namespace {
 
+const absl::StatusOr<LoadedModel>& Bundle() {
+  static const auto* loaded =
+      new absl::StatusOr<LoadedModel>(LoadModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v3"));
+  return *loaded;
+}
+
 std::shared_ptr<const ObservationModel> Model() {
-  static auto model = LoadObservationModel(std::string(VTS_SOURCE_DIR) + "/models/floor/v1");
-  if (!model.ok()) return nullptr;
-  return *model;
+  return Bundle().ok() ? Bundle()->model : nullptr;
 }
 
 Observation SomeObservation() {
@@ -33,7 +39,7 @@ StateMatrix SomeStates(int n) {
 
 void BM_Density100(benchmark::State& state) {
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const Features f = *model->Encode(SomeObservation());
   const StateMatrix states = SomeStates(100);
   Eigen::VectorXf out(100);
@@ -48,7 +54,7 @@ BENCHMARK(BM_Density100);
 void BM_Density100Resampled(benchmark::State& state) {
   // 100 particles with 25 distinct states, as after resampling a peaked belief.
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const Features f = *model->Encode(SomeObservation());
   const StateMatrix distinct = SomeStates(25);
   StateMatrix states(100, 2);
@@ -63,7 +69,7 @@ BENCHMARK(BM_Density100Resampled);
 
 void BM_Propose100(benchmark::State& state) {
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const Features f = *model->Encode(SomeObservation());
   Rng rng(2);
   StateMatrix out(100, 2);
@@ -76,7 +82,7 @@ BENCHMARK(BM_Propose100);
 
 void BM_Generate(benchmark::State& state) {
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const StateMatrix states = SomeStates(1);
   Rng rng(3);
   Features out;
@@ -90,7 +96,7 @@ BENCHMARK(BM_Generate);
 void BM_Generate100(benchmark::State& state) {
   // G for 100 particles, one at a time (as 100 tree expansions would call it).
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const StateMatrix states = SomeStates(100);
   Rng rng(3);
   Features out;
@@ -103,17 +109,24 @@ BENCHMARK(BM_Generate100);
 
 void BM_Encode(benchmark::State& state) {
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
   const Observation o = SomeObservation();
   for (auto _ : state) benchmark::DoNotOptimize(model->Encode(o));
 }
 BENCHMARK(BM_Encode);
 
+// /0: the paper's options, so the start belief holds 100 states Z scores apart (the issue's
+// "first decision"); /1: the bundle's agent_defaults, whose mirrored start pairs each state with
+// its other-floor image, which the folded Z scores once.
 void BM_PlanDecision(benchmark::State& state) {
   auto model = Model();
-  if (!model) return state.SkipWithError("models/floor/v1 missing");
+  if (!model) return state.SkipWithError("models/floor/v3 missing");
+  auto options = state.range(0) == 0
+                     ? absl::StatusOr<agent::AgentOptions>(agent::AgentOptions())
+                     : agent::TunedAgentOptions(Bundle()->agent_defaults, "floor/v3");
+  if (!options.ok()) return state.SkipWithError("agent_defaults");
   auto domain = std::make_shared<const domain::FloorPositioning>();
-  auto agent = agent::Agent::Create(domain, model, agent::AgentOptions());
+  auto agent = agent::Agent::Create(domain, model, *options);
   if (!agent.ok()) return state.SkipWithError("agent");
   (*agent)->Reset(5);
   Rng env(6);
@@ -123,7 +136,7 @@ void BM_PlanDecision(benchmark::State& state) {
   planner::PlannerWorkspace ws;
   for (auto _ : state) benchmark::DoNotOptimize((*agent)->Plan(StopCondition(), ws));
 }
-BENCHMARK(BM_PlanDecision)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanDecision)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vts::models
