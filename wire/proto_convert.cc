@@ -205,6 +205,7 @@ absl::StatusOr<planner::PlannerOptions> ApplyPlannerSettings(const v1::PlannerSe
   if (s.has_particles_per_node()) p.particles_per_node = s.particles_per_node();
   if (s.has_max_depth()) p.max_depth = s.max_depth();
   if (s.has_max_backup()) p.max_backup = s.max_backup();
+  if (s.has_reward_ordered_widening()) p.reward_ordered_widening = s.reward_ordered_widening();
   if (s.has_threads()) {
     if (s.threads() < 1 || s.threads() > planner::PlannerOptions::kMaxThreads) {
       return Invalid(field + ".threads", absl::StrCat("is ", s.threads(), "; must be in [1, ",
@@ -220,6 +221,10 @@ absl::StatusOr<belief::FilterOptions> ApplyFilterSettings(const v1::FilterSettin
                                                           belief::FilterOptions f,
                                                           const std::string& field) {
   if (s.has_min_proposals()) f.min_proposals = s.min_proposals();
+  if (s.has_hold_goal_particles()) f.hold_goal_particles = s.hold_goal_particles();
+  if (s.has_roughening()) f.roughening = s.roughening();
+  if (s.has_mirrored_start()) f.mirrored_start = s.mirrored_start();
+  if (s.has_reseed_below()) f.reseed_below = s.reseed_below();
   if (s.has_num_particles()) {
     if (s.num_particles() < 1 || s.num_particles() > planner::PlannerOptions::kMaxParticles) {
       return Invalid(field + ".num_particles",
@@ -254,11 +259,16 @@ void SettingsToProto(const planner::PlannerOptions& p, v1::PlannerSettings* s) {
   s->set_max_depth(p.max_depth);
   s->set_max_backup(p.max_backup);
   s->set_threads(p.threads);
+  s->set_reward_ordered_widening(p.reward_ordered_widening);
 }
 
 void FilterSettingsToProto(const belief::FilterOptions& f, v1::FilterSettings* s) {
   s->set_num_particles(f.num_particles);
   s->set_min_proposals(f.min_proposals);
+  s->set_hold_goal_particles(f.hold_goal_particles);
+  s->set_roughening(f.roughening);
+  s->set_mirrored_start(f.mirrored_start);
+  s->set_reseed_below(f.reseed_below);
 }
 
 absl::StatusOr<domain::TaskOverrides> TaskFromProto(const v1::TaskOverrides& proto,

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
@@ -295,6 +296,33 @@ TEST(PlanningServiceTest, SessionsGetTheirDomainsTunedSettings) {
   mean.set_max_backup(0.0);
   EXPECT_EQ(reset("lightdark/v3", mean).settings().max_backup(), 0.0);  // a request overrides it
   EXPECT_EQ(reset("lightdark/v3", mean).settings().queries(), 100);
+  // The filter settings a bundle brings are shown, and a request may change them.
+  const v1::ResetResponse v3 = reset("floor/v3", {});
+  EXPECT_EQ(v3.filter().hold_goal_particles(), 1);
+  EXPECT_TRUE(v3.filter().mirrored_start());
+  EXPECT_EQ(v3.filter().reseed_below(), -2.5);
+  EXPECT_EQ(reset("floor/v1", {}).filter().reseed_below(), -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(reset("lightdark/v4", {}).settings().reward_ordered_widening());
+  EXPECT_EQ(reset("lightdark/v4", {}).filter().roughening(), 0.05);
+  v1::FilterSettings spec_start;
+  spec_start.set_mirrored_start(false);
+  EXPECT_FALSE(NewSession(server.stub(), "floor/v3", {}, spec_start).filter().mirrored_start());
+}
+
+// A filter setting the model's domain cannot honour is refused at Reset, and no session starts.
+TEST(PlanningServiceTest, ResetRefusesAMirroredStartWithoutAMirror) {
+  InProcessServer server(InProcessServer::DefaultOptions(), /*load_models=*/false);
+  server.LoadModels(VTS_SOURCE_DIR "/models");
+  const int64_t before = server.service().sessions().Count().value_or(-1);
+  grpc::ClientContext ctx;
+  v1::ResetRequest req;
+  req.set_model("lightdark/v4");
+  req.mutable_filter()->set_mirrored_start(true);
+  v1::ResetResponse resp;
+  ExpectCode(server.stub().Reset(&ctx, req, &resp), grpc::StatusCode::INVALID_ARGUMENT,
+             "mirrored_start: domain 'lightdark' has no mirror symmetry");
+  EXPECT_TRUE(resp.session_id().empty());
+  EXPECT_EQ(server.service().sessions().Count().value_or(-1), before);
 }
 
 // The image must have the session's model's shape before it is decoded: a few hundred bytes that

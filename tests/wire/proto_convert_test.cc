@@ -3,6 +3,8 @@
 // the defaults and are range-checked with field paths, tasks and plans round-trip.
 #include "wire/proto_convert.h"
 
+#include <limits>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -159,6 +161,19 @@ TEST(ProtoConvertTest, SettingsOverlayDefaultsAndAreChecked) {
   f.set_min_proposals(101);  // more than the 100 default particles
   EXPECT_THAT(ApplySettings({}, f, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("min_proposals")));
+  f.Clear();
+  f.set_hold_goal_particles(2);
+  EXPECT_THAT(ApplySettings({}, f, {}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("filter: filter hold_goal_particles is 2")));
+  f.Clear();
+  f.set_roughening(-0.5);
+  EXPECT_THAT(ApplySettings({}, f, {}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("roughening is -0.5")));
+  f.Clear();
+  f.set_reseed_below(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THAT(ApplySettings({}, f, {}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("reseed_below is nan")));
   s.Clear();
   s.set_max_backup(1.5);
   EXPECT_THAT(ApplyPlannerSettings(s, {}),
@@ -217,6 +232,11 @@ TEST(ProtoConvertTest, SettingsRoundTrip) {
   options.planner.threads = 3;
   options.filter.num_particles = 200;
   options.filter.min_proposals = 3;
+  options.planner.reward_ordered_widening = true;
+  options.filter.hold_goal_particles = 1;
+  options.filter.roughening = 0.05;
+  options.filter.mirrored_start = true;
+  options.filter.reseed_below = -2.5;
   v1::PlannerSettings proto;
   v1::FilterSettings filter;
   SettingsToProto(options.planner, &proto);
@@ -237,6 +257,16 @@ TEST(ProtoConvertTest, SettingsRoundTrip) {
   EXPECT_EQ(back->planner.threads, 3);
   EXPECT_EQ(back->filter.num_particles, 200);
   EXPECT_EQ(back->filter.min_proposals, 3);
+  EXPECT_TRUE(back->planner.reward_ordered_widening);
+  EXPECT_EQ(back->filter.hold_goal_particles, 1);
+  EXPECT_EQ(back->filter.roughening, 0.05);
+  EXPECT_TRUE(back->filter.mirrored_start);
+  EXPECT_EQ(back->filter.reseed_below, -2.5);
+  // The default reseed_below (-inf, never) survives the trip too.
+  FilterSettingsToProto(belief::FilterOptions(), &filter);
+  back = ApplySettings(proto, filter, {});
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->filter.reseed_below, -std::numeric_limits<double>::infinity());
 }
 
 TEST(ProtoConvertTest, TaskAndPlanRoundTrip) {
