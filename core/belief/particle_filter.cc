@@ -56,8 +56,9 @@ ParticleBelief ParticleFilter::Initialize(Rng& rng) const {
   domain_.SampleInitialStates(rng, options_.num_particles, states);
   if (options_.mirrored_start) {
     const int half = options_.num_particles / 2;
-    states.bottomRows(half) = states.topRows(half);
-    domain_.Mirror(states.bottomRows(half));
+    StateMatrix images = states.topRows(half);
+    // A domain without a mirror keeps its independent draws (Agent::Create refuses the option).
+    if (domain_.Mirror(images)) states.bottomRows(half) = images;
   }
   belief.particles.weights.resize(options_.num_particles);
   belief.particles.SetUniformWeights();

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/domain/floor_positioning.h"
+#include "core/domain/light_dark.h"
 #include "core/models/floor_oracle_model.h"
 #include "tests/testing/status_matchers.h"
 
@@ -218,6 +219,20 @@ TEST_F(ParticleFilterTest, MirroredStartPairsEachParticleWithItsOtherFloorImage)
   }
   EXPECT_EQ(upper, 50);  // exactly even, where 100 independent draws are not
   EXPECT_FLOAT_EQ(b.particles.weights[99], 0.01f);
+}
+
+// Light-Dark has no mirror; the start draws stay independent (the model is not consulted).
+TEST(ParticleFilterMirrorTest, ADomainWithoutAMirrorKeepsItsIndependentDraws) {
+  domain::LightDark light_dark;
+  models::FloorOracleModel unused;
+  FilterOptions options;
+  options.mirrored_start = true;
+  Rng rng(4), same(4);
+  const ParticleBelief b = ParticleFilter(light_dark, unused, options).Initialize(rng);
+  options.mirrored_start = false;
+  const ParticleBelief plain = ParticleFilter(light_dark, unused, options).Initialize(same);
+  EXPECT_EQ(b.particles.states, plain.particles.states);
+  EXPECT_NE(b.particles.states.row(60), b.particles.states.row(10));  // no copies
 }
 
 // The oracle's score is the log-density of the sensor noise: about +4.4 per coordinate at the
