@@ -235,8 +235,8 @@ TEST(ParticleFilterMirrorTest, ADomainWithoutAMirrorKeepsItsIndependentDraws) {
   EXPECT_NE(b.particles.states.row(60), b.particles.states.row(10));  // no copies
 }
 
-// The oracle's score is the log-density of the sensor noise: about +4.4 per coordinate at the
-// true distances, -inf far from them. A belief that scores below reseed_below counts as depleted.
+// The oracle's score is the log-density of the sensor noise (σ = 0.01): highest at the true
+// distances, far lower 0.1 away. A belief that scores below reseed_below counts as depleted.
 TEST_F(ParticleFilterTest, ReseedBelowDepletesABeliefTheObservationRulesOut) {
   ParticleBelief b;
   b.particles.Resize(2, 2);
@@ -258,7 +258,7 @@ TEST_F(ParticleFilterTest, ReseedBelowDepletesABeliefTheObservationRulesOut) {
   EXPECT_FLOAT_EQ(lost.particles.weights[0], 0.5f);  // uniform, as on depletion
   EXPECT_EQ(lost.particles.states, b.particles.states);
   // A particle without weight (dropped at the goal) does not count as explaining it.
-  ASSERT_LT(scores[1], scores[0] - 10.0f);  // 0.1 off in two distances: about -100
+  ASSERT_LT(scores[1], scores[0] - 10.0f);  // 0.1 off in two distances
   options.reseed_below = (scores[0] + scores[1]) / 2;
   ParticleBelief only_second = b;
   only_second.particles.weights << 0.0f, 1.0f;
