@@ -177,8 +177,8 @@ TYPED_TEST_P(DomainConformance, BeliefErrorIsZeroAtTheTruth) {
   EXPECT_GE(this->domain_->BeliefError(s.row(0), s.row(1)), 0.0);
 }
 
-// A domain with a mirror (FilterOptions::mirrored_start) maps starts to starts the sensor cannot
-// tell apart, and mirroring twice is the identity.
+// A domain with a mirror (FilterOptions::mirrored_start) maps each start to a state within the
+// bounds that the sensor cannot tell from it, and mirroring twice is the identity.
 TYPED_TEST_P(DomainConformance, MirrorKeepsStartsAndWhatTheSensorReads) {
   const StateMatrix starts = this->Starts(43);
   StateMatrix mirrored = starts;
