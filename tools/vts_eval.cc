@@ -31,7 +31,7 @@ ABSL_FLAG(int, first_episode, 0,
           "index of the first episode (seeds derive from the index: --first_episode 35 --episodes 1 "
           "--render DIR replays episode 35 of a longer run)");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it");
-// Unset, these five take the model's tuned values (its bundle's agent_defaults,
+// Unset, these take the model's tuned values (its bundle's agent_defaults,
 // core/agent/tuned_options.h).
 ABSL_FLAG(std::optional<int>, min_proposals, std::nullopt,
           "filter: particles drawn from P(o) at every resampling, at least "
@@ -72,6 +72,12 @@ ABSL_FLAG(bool, spurious_traps, false,
 
 namespace {
 
+// A tuned option the command line overrides only when its flag is given.
+template <typename T>
+void OverrideIfSet(const absl::Flag<std::optional<T>>& flag, T& option) {
+  if (const std::optional<T> value = absl::GetFlag(flag)) option = *value;
+}
+
 absl::Status Run() {
   using namespace vts;
   const std::string domain_name = absl::GetFlag(FLAGS_domain);
@@ -95,20 +101,14 @@ absl::Status Run() {
   if (!rule.ok()) return rule.status();
   options.filter.likelihood_rule = options.planner.likelihood_rule = *rule;
   options.planner.max_queries = absl::GetFlag(FLAGS_queries);
-  options.filter.min_proposals =
-      absl::GetFlag(FLAGS_min_proposals).value_or(options.filter.min_proposals);
-  options.planner.max_backup = absl::GetFlag(FLAGS_max_backup).value_or(options.planner.max_backup);
-  options.planner.exploration =
-      absl::GetFlag(FLAGS_exploration).value_or(options.planner.exploration);
-  options.planner.reward_ordered_widening = absl::GetFlag(FLAGS_reward_ordered_widening)
-                                                .value_or(options.planner.reward_ordered_widening);
-  options.filter.roughening = absl::GetFlag(FLAGS_roughening).value_or(options.filter.roughening);
-  options.filter.hold_goal_particles =
-      absl::GetFlag(FLAGS_hold_goal_particles).value_or(options.filter.hold_goal_particles);
-  options.filter.mirrored_start =
-      absl::GetFlag(FLAGS_mirrored_start).value_or(options.filter.mirrored_start);
-  options.filter.reseed_below =
-      absl::GetFlag(FLAGS_reseed_below).value_or(options.filter.reseed_below);
+  OverrideIfSet(FLAGS_min_proposals, options.filter.min_proposals);
+  OverrideIfSet(FLAGS_max_backup, options.planner.max_backup);
+  OverrideIfSet(FLAGS_exploration, options.planner.exploration);
+  OverrideIfSet(FLAGS_reward_ordered_widening, options.planner.reward_ordered_widening);
+  OverrideIfSet(FLAGS_roughening, options.filter.roughening);
+  OverrideIfSet(FLAGS_hold_goal_particles, options.filter.hold_goal_particles);
+  OverrideIfSet(FLAGS_mirrored_start, options.filter.mirrored_start);
+  OverrideIfSet(FLAGS_reseed_below, options.filter.reseed_below);
   options.planner.time_budget =
       std::chrono::microseconds(static_cast<int64_t>(absl::GetFlag(FLAGS_time_budget_ms) * 1000));
   options.planner.threads = absl::GetFlag(FLAGS_threads);
