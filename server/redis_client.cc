@@ -24,21 +24,84 @@ bool IsTransient(absl::string_view error) {
   return false;
 }
 
+// Replies to a connection that has not authenticated as Redis wants (no password given, or a
+// password or ACL user that Redis no longer accepts). Redis answers a long command (a script) from
+// a client that has not authenticated with "ERR Protocol error: unauthenticated ..." and closes
+// the connection.
+bool IsAuthError(absl::string_view error) {
+  return absl::StartsWith(error, "NOAUTH") || absl::StartsWith(error, "WRONGPASS") ||
+         absl::StartsWith(error, "ERR Protocol error: unauthenticated");
+}
+
+int HexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// RFC 3986 percent-decoding; false for a '%' not followed by two hex digits.
+bool PercentDecode(absl::string_view in, std::string* out) {
+  out->clear();
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (in[i] != '%') {
+      out->push_back(in[i]);
+      continue;
+    }
+    if (i + 2 >= in.size()) return false;
+    const int high = HexDigit(in[i + 1]), low = HexDigit(in[i + 2]);
+    if (high < 0 || low < 0) return false;
+    out->push_back(static_cast<char>(high * 16 + low));
+    i += 2;
+  }
+  return true;
+}
+
 }  // namespace
 
 void RedisReplyDeleter::operator()(redisReply* reply) const { freeReplyObject(reply); }
 
 std::string RedisAddress::ToString() const {
-  return absl::StrCat("redis://", host, ":", port, "/", db);
+  return absl::StrCat("redis://", password.empty() ? "" : absl::StrCat(user, ":***@"), host, ":",
+                      port, "/", db);
+}
+
+std::string RedisAddress::Redact(absl::string_view url) {
+  size_t start = url.find("://");
+  start = start == absl::string_view::npos ? 0 : start + 3;
+  const size_t at = url.rfind('@');
+  if (at == absl::string_view::npos || at < start) return std::string(url);
+  const absl::string_view userinfo = url.substr(start, at - start);
+  const size_t colon = userinfo.find(':');
+  return absl::StrCat(url.substr(0, start),
+                      colon == absl::string_view::npos
+                          ? "***"
+                          : absl::StrCat(userinfo.substr(0, colon), ":***"),
+                      url.substr(at));
 }
 
 absl::StatusOr<RedisAddress> RedisAddress::Parse(absl::string_view url) {
+  const std::string shown = Redact(url);
   const auto invalid = [&](absl::string_view why) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--session_store '", url, "': ", why, " (expected redis://HOST:PORT[/DB])"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "'", shown, "': ", why, " (expected redis://[[USER]:PASSWORD@]HOST:PORT[/DB])"));
   };
   if (!absl::ConsumePrefix(&url, "redis://")) return invalid("not a redis:// address");
   RedisAddress address;
+  // The last '@' ends the credentials, so an unencoded '@' or '/' in a password still parses.
+  if (const size_t at = url.rfind('@'); at != absl::string_view::npos) {
+    const absl::string_view userinfo = url.substr(0, at);
+    url.remove_prefix(at + 1);
+    const size_t colon = userinfo.find(':');
+    if (colon == absl::string_view::npos) {
+      return invalid("credentials must be :PASSWORD@ or USER:PASSWORD@");
+    }
+    if (!PercentDecode(userinfo.substr(0, colon), &address.user) ||
+        !PercentDecode(userinfo.substr(colon + 1), &address.password)) {
+      return invalid("bad percent-encoding in the credentials (write %XX, e.g. %40 for '@')");
+    }
+    if (address.password.empty()) return invalid("empty password");
+  }
   std::vector<absl::string_view> path = absl::StrSplit(url, absl::MaxSplits('/', 1));
   if (path.size() == 2 && !absl::SimpleAtoi(path[1], &address.db)) return invalid("bad DB number");
   if (address.db < 0) return invalid("bad DB number");
@@ -73,13 +136,45 @@ absl::StatusOr<redisContext*> RedisClient::Connect() {
     return st;
   }
   redisSetTimeout(c, ToTimeval(timeout_));
+  // AUTH before anything else on every new connection (a reconnect after a restart included).
+  if (!address_.password.empty()) {
+    std::vector<const char*> argv = {"AUTH"};
+    std::vector<size_t> lens = {4};
+    if (!address_.user.empty()) {
+      argv.push_back(address_.user.c_str());
+      lens.push_back(address_.user.size());
+    }
+    argv.push_back(address_.password.c_str());
+    lens.push_back(address_.password.size());
+    RedisReply reply(static_cast<redisReply*>(
+        redisCommandArgv(c, static_cast<int>(argv.size()), argv.data(), lens.data())));
+    if (reply == nullptr) {
+      absl::Status st = unreachable(c->errstr);
+      redisFree(c);
+      return st;
+    }
+    if (reply->type == REDIS_REPLY_ERROR) {
+      // Redis never echoes the password in its reply (WRONGPASS, or "ERR AUTH <password> called
+      // without any password configured" when it has none).
+      absl::Status st = absl::UnavailableError(absl::StrCat(
+          "session store ", address_.ToString(), " refused the credentials of the session store "
+          "URL: ", absl::string_view(reply->str, reply->len)));
+      redisFree(c);
+      return st;
+    }
+  }
   if (address_.db != 0) {
     const std::string db = std::to_string(address_.db);
     const char* argv[] = {"SELECT", db.c_str()};
     const size_t lens[] = {6, db.size()};
     RedisReply reply(static_cast<redisReply*>(redisCommandArgv(c, 2, argv, lens)));
     if (reply == nullptr || reply->type == REDIS_REPLY_ERROR) {
-      absl::Status st = unreachable(reply == nullptr ? c->errstr : reply->str);
+      absl::Status st = reply != nullptr && IsAuthError(reply->str)
+                            ? absl::UnavailableError(absl::StrCat(
+                                  "session store ", address_.ToString(),
+                                  " wants credentials the session store URL does not give: ",
+                                  reply->str))
+                            : unreachable(reply == nullptr ? c->errstr : reply->str);
       redisFree(c);
       return st;
     }
@@ -124,9 +219,22 @@ absl::StatusOr<RedisReply> RedisClient::Command(const std::vector<absl::string_v
       return absl::UnavailableError(
           absl::StrCat("session store ", address_.ToString(), " is unreachable: ", why));
     }
-    Return(c);
+    const bool auth_error =
+        reply->type == REDIS_REPLY_ERROR && IsAuthError(absl::string_view(reply->str, reply->len));
+    if (auth_error) {
+      redisFree(c);  // Redis may have closed it; a later command starts afresh either way
+    } else {
+      Return(c);
+    }
     if (reply->type == REDIS_REPLY_ERROR) {
       const absl::string_view error(reply->str, reply->len);
+      if (auth_error) {
+        return absl::UnavailableError(absl::StrCat(
+            "session store ", address_.ToString(), " refused '", args[0], "' for want of "
+            "credentials (", address_.password.empty() ? "the session store URL has no password"
+                                                       : "the password or user is not accepted",
+            "): ", error));
+      }
       if (IsTransient(error)) {
         return absl::UnavailableError(
             absl::StrCat("session store ", address_.ToString(), " is not ready: ", error));

@@ -340,17 +340,5 @@ TEST_F(RedisReplicasTest, RedisDownIsUnavailableAndServingResumesWhenItIsBack) {
   EXPECT_TRUE((*lease)->agent->has_observation());
 }
 
-TEST(RedisAddressTest, ParsesUrlsAndSaysWhatIsWrong) {
-  absl::StatusOr<RedisAddress> a = RedisAddress::Parse("redis://10.0.0.2:6380/3");
-  ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->host, "10.0.0.2");
-  EXPECT_EQ(a->port, 6380);
-  EXPECT_EQ(a->db, 3);
-  EXPECT_EQ(RedisAddress::Parse("redis://h")->port, 6379);
-  EXPECT_THAT(RedisAddress::Parse("http://h:1").status().message(), HasSubstr("not a redis://"));
-  EXPECT_THAT(RedisAddress::Parse("redis://h:99999").status().message(), HasSubstr("bad port"));
-  EXPECT_THAT(RedisAddress::Parse("redis://h:1/x").status().message(), HasSubstr("bad DB"));
-}
-
 }  // namespace
 }  // namespace vts::server

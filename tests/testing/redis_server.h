@@ -1,7 +1,8 @@
 // File: redis_server.h
 // RedisServer: a real redis-server (Debian's) started by a test on a free loopback port, in its
 // own temporary directory, stopped (SIGKILL) when the object goes. Restart() stops it and starts
-// it again on the same port and directory, so tests can show what survives a Redis restart.
+// it again on the same port and directory, so tests can show what survives a Redis restart. With a
+// password it runs with --requirepass and url() carries the password.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -33,8 +34,9 @@ inline int FreeLoopbackPort() {
   return ntohs(addr.sin_port);
 }
 
-// True once Redis on `port` answers PING with PONG (not LOADING while it reads its data back).
-inline bool AnswersPing(int port) {
+// True once Redis on `port` answers PING with PONG (not LOADING while it reads its data back),
+// after AUTH with `password` when it is not empty.
+inline bool AnswersPing(int port, const std::string& password = "") {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -44,9 +46,22 @@ inline bool AnswersPing(int port) {
   if (ok) {
     timeval timeout{1, 0};
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
-    char reply[16] = {};
-    ok = write(fd, "PING\r\n", 6) == 6 && read(fd, reply, sizeof(reply) - 1) >= 5 &&
-         std::string(reply).rfind("+PONG", 0) == 0;
+    std::string request = "*1\r\n$4\r\nPING\r\n";
+    std::string expected = "+PONG\r\n";
+    if (!password.empty()) {
+      request = "*2\r\n$4\r\nAUTH\r\n$" + std::to_string(password.size()) + "\r\n" + password +
+                "\r\n" + request;
+      expected = "+OK\r\n" + expected;
+    }
+    ok = write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size());
+    std::string reply;
+    char buffer[64];
+    while (ok && reply.size() < expected.size()) {
+      const ssize_t n = read(fd, buffer, sizeof(buffer));
+      if (n <= 0) break;
+      reply.append(buffer, static_cast<size_t>(n));
+    }
+    ok = ok && reply.rfind(expected, 0) == 0;
   }
   close(fd);
   return ok;
@@ -55,7 +70,8 @@ inline bool AnswersPing(int port) {
 class RedisServer {
  public:
   // `persistent`: append-only file with fsync on every write, so a restart keeps every session.
-  explicit RedisServer(bool persistent = false) : persistent_(persistent) {
+  explicit RedisServer(bool persistent = false, std::string password = "")
+      : persistent_(persistent), password_(std::move(password)) {
     char tmpl[] = "/tmp/vts-redis-XXXXXX";
     dir_ = mkdtemp(tmpl);
     port_ = FreeLoopbackPort();
@@ -68,7 +84,10 @@ class RedisServer {
   }
 
   int port() const { return port_; }
-  std::string url() const { return "redis://127.0.0.1:" + std::to_string(port_); }
+  std::string url() const {
+    return "redis://" + (password_.empty() ? "" : ":" + password_ + "@") + "127.0.0.1:" +
+           std::to_string(port_);
+  }
 
   void Stop() {
     if (pid_ <= 0) return;
@@ -84,6 +103,7 @@ class RedisServer {
     } else {
       args.insert(args.end(), {"--appendonly", "no"});
     }
+    if (!password_.empty()) args.insert(args.end(), {"--requirepass", password_});
     pid_ = fork();
     if (pid_ == 0) {
       std::vector<char*> argv;
@@ -94,7 +114,7 @@ class RedisServer {
       _exit(127);
     }
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (!AnswersPing(port_)) {
+    while (!AnswersPing(port_, password_)) {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
@@ -111,6 +131,7 @@ class RedisServer {
 
  private:
   const bool persistent_;
+  const std::string password_;
   std::string dir_;
   int port_ = 0;
   pid_t pid_ = -1;
