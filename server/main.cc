@@ -21,7 +21,9 @@
 #include "absl/flags/flag.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "core/util/command_line.h"
+#include "core/util/read_file.h"
 #include "server/auth.h"
 #include "server/grpc_server.h"
 #include "server/log.h"
@@ -78,8 +80,12 @@ ABSL_FLAG(std::string, auth_tokens_file, "",
           "file of `token tenant` lines; set: every RPC but health needs `authorization: Bearer "
           "<token>` (reloaded on SIGHUP, as the models are)");
 ABSL_FLAG(std::string, session_store, "memory",
-          "where sessions live: 'memory' (this process) or redis://HOST:PORT[/DB], shared by "
-          "replicas so that any of them serves any session");
+          "where sessions live: 'memory' (this process) or redis://[[USER]:PASSWORD@]HOST:PORT[/DB], "
+          "shared by replicas so that any of them serves any session (a password here is visible "
+          "in ps: use --session_store_file)");
+ABSL_FLAG(std::string, session_store_file, "",
+          "file whose one line is the --session_store value (e.g. redis://:PASSWORD@redis:6379), "
+          "so that a Redis password stays off the command line; replaces --session_store");
 ABSL_FLAG(std::string, session_key_prefix, "vts:",
           "prefix of every Redis key (several fleets may share one Redis)");
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
@@ -101,6 +107,28 @@ sigset_t StopSignals() {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
   return set;
+}
+
+// --session_store, or the one line of --session_store_file; `origin` names where it came from.
+absl::StatusOr<std::string> SessionStoreSpec(std::string* origin) {
+  const std::string path = absl::GetFlag(FLAGS_session_store_file);
+  if (path.empty()) {
+    *origin = "--session_store";
+    return absl::GetFlag(FLAGS_session_store);
+  }
+  if (absl::GetFlag(FLAGS_session_store) != "memory") {
+    return absl::InvalidArgumentError("--session_store and --session_store_file: give one");
+  }
+  absl::StatusOr<std::string> text = vts::ReadFileNamedByFlag("session_store_file", path);
+  if (!text.ok()) return text.status();
+  const std::string spec(absl::StripAsciiWhitespace(*text));
+  *origin = absl::StrCat("--session_store_file '", path, "'");
+  // The file is a secret: errors never quote its text.
+  if (spec.empty() || spec.find_first_of("\r\n") != std::string::npos) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(*origin, ": must hold one line, the session store URL"));
+  }
+  return spec;
 }
 
 std::chrono::milliseconds FlagMs(double seconds) {
@@ -186,10 +214,18 @@ absl::Status Run() {
                                                    vts::planner::PlannerOptions::kMaxThreads, "]"));
   }
   StoreFactory make_store;
-  const std::string store_flag = absl::GetFlag(FLAGS_session_store);
-  if (store_flag != "memory") {
-    absl::StatusOr<RedisAddress> redis = RedisAddress::Parse(store_flag);
-    if (!redis.ok()) return redis.status();
+  std::string store_origin;
+  absl::StatusOr<std::string> store_spec = SessionStoreSpec(&store_origin);
+  if (!store_spec.ok()) return store_spec.status();
+  // What the logs say of the store: never its password (RedisAddress::ToString redacts it).
+  std::string store_name = "in memory";
+  if (*store_spec != "memory") {
+    absl::StatusOr<RedisAddress> redis = RedisAddress::Parse(*store_spec);
+    if (!redis.ok()) {
+      return absl::Status(redis.status().code(),
+                          absl::StrCat(store_origin, " ", redis.status().message()));
+    }
+    store_name = redis->ToString();
     make_store = [redis = *redis, options](SessionAgentFactory make_agent) {
       return std::make_unique<RedisSessionStore>(redis, absl::GetFlag(FLAGS_session_key_prefix),
                                                  options.max_sessions, options.idle_timeout,
@@ -198,7 +234,7 @@ absl::Status Run() {
   }
   const bool shared_store = static_cast<bool>(make_store);
   auto service = std::make_unique<PlanningService>(options, std::move(make_store));
-  Log("sessions", shared_store ? store_flag : "in memory");
+  Log("sessions", store_name);
 
   GrpcServerOptions grpc_options;
   grpc_options.address = absl::GetFlag(FLAGS_listen);
@@ -250,15 +286,17 @@ absl::Status Run() {
   // itself when it is back.
   std::atomic<bool> stopping{false};
   std::thread store_watch([&] {
-    bool serving = false;
+    bool serving = false, first = true;  // the first check is logged either way, so that a
+                                         // store never reached (a wrong password) says why
     while (!stopping.load()) {
       const absl::Status healthy = service->sessions().Healthy();
-      if (healthy.ok() != serving) {
+      if (healthy.ok() != serving || first) {
+        first = false;
         serving = healthy.ok();
         if (!stopping.load()) running->SetServing(serving);
         LogLine(serving ? LogLevel::kInfo : LogLevel::kError,
                 {{"event", serving ? "store_ok" : "store_unavailable"},
-                 {"detail", serving ? store_flag : std::string(healthy.message())}});
+                 {"detail", serving ? store_name : std::string(healthy.message())}});
       }
       for (int i = 0; i < 10 && !stopping.load(); ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));

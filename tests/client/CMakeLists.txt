@@ -24,6 +24,7 @@ add_test(NAME service_auth_tokens COMMAND ${VTS_HARNESS} auth
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
+add_test(NAME service_redis_password COMMAND ${VTS_HARNESS} redis_password)
 add_test(NAME service_config_precedence COMMAND ${VTS_HARNESS} config
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_bad_models_mount COMMAND ${VTS_HARNESS} bad_mount
@@ -40,7 +41,7 @@ add_test(NAME service_node_client COMMAND ${VTS_HARNESS} node
          --proto_dir ${PROJECT_SOURCE_DIR}/proto --npm_cache ${CMAKE_BINARY_DIR}/tests/npm_cache)
 set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
-                     service_tls_and_mtls service_auth_tokens
+                     service_tls_and_mtls service_auth_tokens service_redis_password
                      service_config_precedence service_bad_models_mount service_model_hot_reload
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client

@@ -716,11 +716,98 @@ def scenario_auth(args, workdir):
         fail(f"--max_sessions_per_tenant without --auth_tokens_file: expected a refusal, got {rc}")
 
 
+def scenario_redis_password(args, workdir):
+    """A Redis with requirepass: vts-server given the URL with the password by
+    --session_store_file (or on the command line) serves, and its log names the store with the
+    password as ***; a wrong password keeps it NOT_SERVING with a log line that says the
+    credentials were refused; a malformed URL in the file, or both flags, stop it at start-up with
+    an error that does not quote the password. The password appears in no log line."""
+    password = "harness-password-9e1f7c"
+    port = free_port()
+    redis_log = open(os.path.join(workdir, "redis.log"), "w")
+    redis = subprocess.Popen(["redis-server", "--port", str(port), "--bind", "127.0.0.1", "--dir",
+                              workdir, "--save", "", "--appendonly", "no", "--requirepass",
+                              password], stdout=redis_log, stderr=subprocess.STDOUT)
+    atexit.register(lambda: redis.poll() is None and (redis.kill(), redis.wait()))
+    cli = ["redis-cli", "-p", str(port)]
+    env = dict(os.environ, REDISCLI_AUTH=password)
+    give_up = time.monotonic() + 20 * TIMEOUT_SCALE
+    while subprocess.run(cli + ["PING"], env=env, capture_output=True, text=True).stdout.strip() \
+            != "PONG":
+        if redis.poll() is not None or time.monotonic() > give_up:
+            fail("redis-server did not answer PING")
+        time.sleep(0.05)
+
+    def store_file(url):
+        path = os.path.join(workdir, f"store.{time.monotonic_ns()}")
+        with open(path, "w") as f:
+            f.write(url + "\n")
+        return path
+
+    def check_log(text, what):
+        if password in text or "wrong-password" in text:
+            fail(f"{what}: the server log holds the password")
+        return log_records(text)
+
+    url = f"redis://:{password}@127.0.0.1:{port}"
+    for flags in (["--session_store_file", store_file(url)], ["--session_store", url]):
+        server = Server(args, workdir, *flags)  # waits for SERVING: the store answered PING
+        run([args.health_bin, "--server", server.address, "--timeout_s", "5"])
+        records = check_log(server.stop(), flags[0])
+        shown = f"redis://:***@127.0.0.1:{port}/0"
+        if not any(r.get("event") == "sessions" and r.get("detail") == shown for r in records):
+            fail(f"{flags[0]}: no 'sessions' log line naming the store as {shown}")
+
+    # A wrong password: listening, but NOT_SERVING, and the log says why.
+    port_file = os.path.join(workdir, "port.wrong")
+    log_path = port_file + ".log"
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen([args.server_bin, "--listen", "127.0.0.1:0", "--port_file",
+                                 port_file, "--models", args.models, "--session_store_file",
+                                 store_file(f"redis://:wrong-password@127.0.0.1:{port}")],
+                                stdout=log, stderr=subprocess.STDOUT)
+    atexit.register(lambda: proc.poll() is None and (proc.kill(), proc.wait()))
+    give_up = time.monotonic() + 30 * TIMEOUT_SCALE
+    while not os.path.exists(port_file):
+        if proc.poll() is not None or time.monotonic() > give_up:
+            fail("vts-server with a wrong Redis password did not start listening")
+        time.sleep(0.05)
+    address = "127.0.0.1:" + open(port_file).read().strip()
+    expect_refused([args.health_bin, "--server", address, "--wait_s", "3", "--timeout_s", "2"],
+                   "health of a replica whose Redis password is wrong")
+    proc.send_signal(signal.SIGTERM)
+    if proc.wait(timeout=30 * TIMEOUT_SCALE) != 0:
+        fail("vts-server with a wrong Redis password did not drain and exit 0")
+    records = check_log(open(log_path).read(), "a wrong password")
+    refused = [r for r in records if r.get("event") == "store_unavailable"]
+    if not refused or "refused the credentials" not in refused[0].get("detail", ""):
+        fail(f"no store_unavailable line saying the credentials were refused: {refused}")
+    print("wrong password:", refused[0]["detail"])
+
+    # Refused at start-up, without quoting the password.
+    for flags, says in [
+            (["--session_store_file", store_file(f"redis://:{password}@127.0.0.1:99999")],
+             "bad port"),
+            (["--session_store_file", store_file(f"redis://{password}@127.0.0.1:{port}")],
+             "credentials must be"),
+            (["--session_store_file", os.path.join(workdir, "missing")], "cannot read"),
+            (["--session_store_file", store_file(f"{url}\n{url}")], "must hold one line"),
+            (["--session_store_file", store_file(url), "--session_store", url], "give one")]:
+        rc, out = run_rc([args.server_bin, "--listen", "127.0.0.1:0", "--models", args.models,
+                          *flags], timeout=60)
+        if rc == 0 or says not in out:
+            fail(f"{flags}: expected a refusal saying '{says}', got {rc}")
+        if password in out:
+            fail(f"{flags}: the refusal quotes the password")
+    keys = subprocess.run(cli + ["DBSIZE"], env=env, capture_output=True, text=True).stdout
+    print("redis keys after the runs:", keys.strip())
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
                                              "metrics_port", "hostile", "config", "tls", "auth",
-                                             "bad_mount", "hot_reload"])
+                                             "bad_mount", "hot_reload", "redis_password"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
