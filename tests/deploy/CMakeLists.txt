@@ -1,5 +1,6 @@
-# Tests of deploy/: the proxy config parses, the compose file and its policy, the image's runtime
-# packages, the Grafana dashboard's metric names.
+# Tests of deploy/: the proxy config parses, the compose file and its policy (production settings,
+# only the proxy's client port on the network, secrets for tokens and the Redis password), the
+# image's runtime packages, the Grafana dashboard's metric names.
 find_program(VTS_HAPROXY haproxy PATHS /usr/sbin)
 if(VTS_HAPROXY)
   # With the addresses the compose file gives it.
@@ -15,7 +16,17 @@ if(VTS_DOCKER_COMPOSE)
   add_test(NAME deploy_compose_policy
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compose_policy_test.py
                    --compose_bin ${VTS_DOCKER_COMPOSE}
-                   --compose_file ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml)
+                   --compose_file ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml
+                   --secrets_script ${PROJECT_SOURCE_DIR}/scripts/make_compose_secrets.sh)
+  # The compose file's Redis command and healthcheck, run with Debian's redis-server.
+  find_program(VTS_REDIS_SERVER redis-server)
+  if(VTS_REDIS_SERVER)
+    add_test(NAME deploy_compose_redis_auth
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compose_redis_test.py
+                     --compose_bin ${VTS_DOCKER_COMPOSE}
+                     --compose_file ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml
+                     --secrets_script ${PROJECT_SOURCE_DIR}/scripts/make_compose_secrets.sh)
+  endif()
 endif()
 # deploy/Dockerfile's apt-get lists resolve on this Debian release, and its runtime stage installs
 # the package of every library these binaries load.
