@@ -57,7 +57,7 @@ void BM_FilterUpdate(benchmark::State& state) {
     belief::ParticleBelief b = start;
     b.step = resample ? 0 : 1;
     filter.ResampleIfDue(f.observation, rng, b);
-    filter.Predict(0, b);
+    filter.Predict(0, rng, b);
     filter.Reweight(f.observation, b);
     benchmark::DoNotOptimize(b.particles.weights.data());
   }

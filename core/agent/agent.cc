@@ -78,7 +78,7 @@ absl::Status Agent::Observe(std::optional<int> executed_action, const Observatio
   bool plausible = true;
   if (executed_action.has_value()) {
     filter_.ResampleIfDue(*last_features_, rng_, belief_);
-    plausible = filter_.Predict(*executed_action, belief_);
+    plausible = filter_.Predict(*executed_action, rng_, belief_);
   }
   if (plausible) plausible = filter_.Reweight(features, belief_);
   // No particle explains the history any more: start over from what this observation suggests.

@@ -108,10 +108,10 @@ void ParticleFilter::ResampleIfDue(const Features& features, Rng& rng,
   belief.particles.SetUniformWeights();
 }
 
-bool ParticleFilter::Predict(int action, ParticleBelief& belief) const {
+bool ParticleFilter::Predict(int action, Rng& rng, ParticleBelief& belief) const {
   domain::TransitionOutcome outcome;
   StateMatrix moved;
-  domain_.Transition(belief.particles.states, action, moved, outcome);
+  domain_.Transition(belief.particles.states, action, rng, moved, outcome);
   Eigen::VectorXf& w = belief.particles.weights;
   float alive = 0.0f;
   for (int i = 0; i < w.size(); ++i) {

@@ -79,11 +79,11 @@ class ParticleFilter {
   // Resample and inject proposals if `belief.step` is a resampling step; otherwise nothing.
   void ResampleIfDue(const Features& features, Rng& rng, ParticleBelief& belief) const;
 
-  // Transition of every particle by `action`; advances the step counter. Particles that reached
+  // Transition of every particle by `action` (motion noise from `rng`); advances the step counter. Particles that reached
   // a terminal (goal) state get weight 0: the episode going on contradicts them (with
   // hold_goal_particles they stay where they were instead). Returns false, leaving the weights
   // uniform, when no particle is left.
-  bool Predict(int action, ParticleBelief& belief) const;
+  bool Predict(int action, Rng& rng, ParticleBelief& belief) const;
 
   // Replaces every particle with a draw from P(o) (uniform weights): the recovery when the belief
   // has no plausible particle left.

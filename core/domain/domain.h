@@ -42,18 +42,20 @@ struct TransitionOutcome {
 
 // One step of the true environment.
 struct EnvStep {
-  double reward = 0.0;   // environment reward only: +100 goal, -100 per trap entry
-  bool reached_goal = false;
-  bool blocked = false;  // the move collided and the state did not change
+  double reward = 0.0;   // environment reward only (no planner shaping)
+  bool reached_goal = false;  // the episode ends here as a success
+  bool blocked = false;  // the move collided (the state stopped short or did not change)
+  bool ended = false;    // the episode ends here: reached_goal, or a terminal trap
+  int trap_entries = 0;  // traps that charged this step
 };
 
 // The "uncertainty collapses now" leaf value shared by the domains' RolloutValue: `steps` shaped
-// steps of -1 each, then the goal reward, counted in proportion to the belief's `agreement`
+// steps of `step_reward` each, then the goal reward, counted in proportion to the belief's `agreement`
 // (in [-1, 1]) with the particle the walk was planned for.
 inline double CollapsedRolloutValue(double steps, double discount, double agreement,
-                                    double goal_reward = 100.0) {
+                                    double goal_reward = 100.0, double step_reward = -1.0) {
   const double discount_n = std::pow(discount, std::max(0.0, steps));
-  return -(1.0 - discount_n) / (1.0 - discount) + discount_n * goal_reward * agreement;
+  return step_reward * (1.0 - discount_n) / (1.0 - discount) + discount_n * goal_reward * agreement;
 }
 
 class Domain {
@@ -71,12 +73,15 @@ class Domain {
 
   // [required] Moves every row of `in` by `action` (collision-aware) into `out` (same shape; may
   // alias `in`) and fills `outcome` with the planner's reward per particle, shaping included, and the
-  // terminal mask. Inputs must be valid; this is the hot path and does no checking.
-  virtual void Transition(const StateMatrix& in, int action, StateMatrix& out,
+  // terminal mask. A domain with noisy moves draws from `rng` row by row, in row order, exactly as
+  // Step would for each row alone, and a deterministic one draws nothing; so a batch of one row and
+  // Step agree under one seed. Inputs must be valid; this is the hot path and does no checking.
+  virtual void Transition(const StateMatrix& in, int action, Rng& rng, StateMatrix& out,
                           TransitionOutcome& outcome) const = 0;
 
-  // [required] One step of the real environment: moves `state` in place, returns its reward.
-  virtual EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const = 0;
+  // [required] One step of the real environment: moves `state` in place (noise from `rng`, as
+  // Transition draws it for one row), returns its reward.
+  virtual EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action, Rng& rng) const = 0;
 
   // [required] The true sensor: the observation the environment emits in `state`.
   virtual Observation Sense(StateRow state, Rng& rng) const = 0;

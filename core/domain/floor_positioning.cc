@@ -87,9 +87,12 @@ std::array<float, 4> FloorPositioning::WallDistances(double x, double y) {
 FloorPositioning::Move FloorPositioning::Apply(float x, float y, int action) const {
   const double nx = x + kStep * kCompass[action][0];
   const double ny = y + kStep * kCompass[action][1];
-  Move m{x, y, 0.0, false, false};
+  Move m{x, y, 0.0, false, false, 0};
   for (const Disc& trap : traps_) {
-    if (!InDisc(trap, x, y) && InDisc(trap, nx, ny)) m.reward -= 100.0;
+    if (!InDisc(trap, x, y) && InDisc(trap, nx, ny)) {
+      m.reward -= 100.0;
+      ++m.trap_entries;
+    }
   }
   const bool goal = InDisc(GoalFor(y), nx, ny);
   if (goal) {
@@ -105,7 +108,7 @@ FloorPositioning::Move FloorPositioning::Apply(float x, float y, int action) con
   return m;
 }
 
-void FloorPositioning::Transition(const StateMatrix& in, int action, StateMatrix& out,
+void FloorPositioning::Transition(const StateMatrix& in, int action, Rng&, StateMatrix& out,
                                   TransitionOutcome& outcome) const {
   const int n = static_cast<int>(in.rows());
   out.resize(n, 2);
@@ -120,11 +123,11 @@ void FloorPositioning::Transition(const StateMatrix& in, int action, StateMatrix
   }
 }
 
-EnvStep FloorPositioning::Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const {
+EnvStep FloorPositioning::Step(Eigen::Ref<Eigen::RowVectorXf> state, int action, Rng&) const {
   const Move m = Apply(state[0], state[1], action);
   state[0] = m.x;
   state[1] = m.y;
-  return EnvStep{m.reward, m.goal, m.blocked};
+  return EnvStep{m.reward, m.goal, m.blocked, m.goal, m.trap_entries};
 }
 
 Observation FloorPositioning::Sense(StateRow state, Rng& rng) const {

@@ -52,9 +52,9 @@ class FloorPositioning final : public Domain {
   const DomainSpec& spec() const override { return spec_; }
   void SampleInitialStates(Rng& rng, int n, StateMatrix& out) const override;
   Eigen::VectorXf ActionVector(int action) const override;
-  void Transition(const StateMatrix& in, int action, StateMatrix& out,
+  void Transition(const StateMatrix& in, int action, Rng&, StateMatrix& out,
                   TransitionOutcome& outcome) const override;
-  EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const override;
+  EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action, Rng&) const override;
   Observation Sense(StateRow state, Rng& rng) const override;
   double RolloutValue(const ParticleSet& belief, Rng& rng) const override;
   bool IsTerminal(StateRow state) const override;
@@ -87,6 +87,7 @@ class FloorPositioning final : public Domain {
     float x, y;  // the state after the move (unchanged when blocked)
     double reward;  // environment reward: +100 goal, -100 trap entry, else 0
     bool goal, blocked;
+    int trap_entries;
   };
   Move Apply(float x, float y, int action) const;
 

@@ -107,10 +107,13 @@ Eigen::VectorXf LightDark::ActionVector(int action) const {
 LightDark::Move LightDark::Apply(float x, float y, float theta, int action) const {
   const float nx = x + actions_[action][0];
   const float ny = y + actions_[action][1];
-  Move m{x, y, theta, 0.0, false, false};
+  Move m{x, y, theta, 0.0, false, false, 0};
   // Every step whose proposed s' lies in a trap costs, whether or not the agent was already in it.
   for (const Rect& trap : traps_) {
-    if (trap.Contains(nx, ny)) m.reward -= 100.0;
+    if (trap.Contains(nx, ny)) {
+      m.reward -= 100.0;
+      ++m.trap_entries;
+    }
   }
   const bool in_arena = nx >= 0.0f && nx <= Hallway::kLength && ny >= 0.0f && ny <= Hallway::kWidth;
   if (in_arena && task_.goal.Contains(nx, ny)) {
@@ -126,7 +129,7 @@ LightDark::Move LightDark::Apply(float x, float y, float theta, int action) cons
   return m;
 }
 
-void LightDark::Transition(const StateMatrix& in, int action, StateMatrix& out,
+void LightDark::Transition(const StateMatrix& in, int action, Rng&, StateMatrix& out,
                            TransitionOutcome& outcome) const {
   const int n = static_cast<int>(in.rows());
   out.resize(n, 3);
@@ -142,12 +145,12 @@ void LightDark::Transition(const StateMatrix& in, int action, StateMatrix& out,
   }
 }
 
-EnvStep LightDark::Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const {
+EnvStep LightDark::Step(Eigen::Ref<Eigen::RowVectorXf> state, int action, Rng&) const {
   const Move m = Apply(state[0], state[1], state[2], action);
   state[0] = m.x;
   state[1] = m.y;
   state[2] = m.theta;
-  return EnvStep{m.reward, m.goal, m.blocked};
+  return EnvStep{m.reward, m.goal, m.blocked, m.goal, m.trap_entries};
 }
 
 Observation LightDark::RenderClean(StateRow state) const {

@@ -54,9 +54,9 @@ class LightDark final : public Domain {
   const DomainSpec& spec() const override { return spec_; }
   void SampleInitialStates(Rng& rng, int n, StateMatrix& out) const override;
   Eigen::VectorXf ActionVector(int action) const override;
-  void Transition(const StateMatrix& in, int action, StateMatrix& out,
+  void Transition(const StateMatrix& in, int action, Rng&, StateMatrix& out,
                   TransitionOutcome& outcome) const override;
-  EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action) const override;
+  EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> state, int action, Rng&) const override;
   Observation Sense(StateRow state, Rng& rng) const override;
   double RolloutValue(const ParticleSet& belief, Rng& rng) const override;
   bool IsTerminal(StateRow state) const override;
@@ -93,6 +93,7 @@ class LightDark final : public Domain {
     float x, y, theta;
     double reward;  // environment reward: +100 goal, -100 per trap containing s'
     bool goal, blocked;
+    int trap_entries;
   };
   Move Apply(float x, float y, float theta, int action) const;
   // Trap reward lost on a straight climb of `up` steps north from (px, py) through the extra traps.

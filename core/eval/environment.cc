@@ -13,11 +13,12 @@ Observation Environment::Reset(uint64_t seed) {
 
 EnvironmentStep Environment::Step(int action) {
   EnvironmentStep step;
-  const domain::EnvStep env = domain_.Step(state_, action);
+  const domain::EnvStep env = domain_.Step(state_, action, rng_);
   ++steps_;
   step.reward = env.reward;
   step.reached_goal = env.reached_goal;
-  step.done = env.reached_goal || steps_ >= domain_.spec().max_steps;
+  step.trap_entries = env.trap_entries;
+  step.done = env.ended || steps_ >= domain_.spec().max_steps;
   step.observation = domain_.Sense(state_, rng_);
   return step;
 }

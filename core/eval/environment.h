@@ -13,7 +13,8 @@ struct EnvironmentStep {
   Observation observation;  // what the sensor sees after the step
   double reward = 0.0;
   bool reached_goal = false;
-  bool done = false;        // goal reached or step limit hit
+  int trap_entries = 0;     // traps that charged this step
+  bool done = false;        // goal reached, terminal trap entered or step limit hit
 };
 
 class Environment {

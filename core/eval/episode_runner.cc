@@ -50,7 +50,7 @@ absl::StatusOr<EpisodeResult> RunEpisode(const domain::Domain& domain, Controlle
     if (trace != nullptr) trace->rewards.push_back(step.reward);
     result.actions.push_back(decision.action);
     result.reward += step.reward;
-    if (step.reward < 0) ++result.trap_entries;
+    result.trap_entries += step.trap_entries;
     if (step.done) {
       result.success = step.reached_goal;
       if (trace != nullptr) {

@@ -148,7 +148,7 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, TreeWorkspace& ws) cons
                                          options_.action_widening_alpha)) {
     // Uniform among the actions not yet tried here (no duplicate siblings).
     uint32_t untried = ~tree.belief_tried_mask[b] & ((num_actions == 32) ? ~0u : ((1u << num_actions) - 1));
-    if (options_.reward_ordered_widening) untried = BestRewardActions(b, untried, ws);
+    if (options_.reward_ordered_widening) untried = BestRewardActions(b, untried, rng, ws);
     int k = rng.UniformInt(std::popcount(untried));
     uint32_t bits = untried;
     while (k-- > 0) bits &= bits - 1;
@@ -168,7 +168,8 @@ int32_t PftDpwPlanner::SelectAction(int32_t b, Rng& rng, TreeWorkspace& ws) cons
   return best;
 }
 
-uint32_t PftDpwPlanner::BestRewardActions(int32_t b, uint32_t actions, TreeWorkspace& ws) const {
+uint32_t PftDpwPlanner::BestRewardActions(int32_t b, uint32_t actions, Rng& rng,
+                                          TreeWorkspace& ws) const {
   if (std::popcount(actions) < 2) return actions;
   SearchTree& tree = ws.tree;
   std::array<double, 32> reward{};
@@ -176,7 +177,7 @@ uint32_t PftDpwPlanner::BestRewardActions(int32_t b, uint32_t actions, TreeWorks
   for (uint32_t bits = actions; bits != 0; bits &= bits - 1) {
     const int action = std::countr_zero(bits);
     // ws.moved and ws.outcome are scratch here: ExpandBelief recomputes them for the chosen action.
-    domain_.Transition(tree.Particles(b), action, ws.moved, ws.outcome);
+    domain_.Transition(tree.Particles(b), action, rng, ws.moved, ws.outcome);
     // The root keeps the filter's weights; every other node is uniform after resampling.
     reward[action] = b == 0 ? ws.root_weights.dot(ws.outcome.rewards)
                             : ws.outcome.rewards.mean();
@@ -231,7 +232,7 @@ int32_t PftDpwPlanner::ExpandBelief(int32_t parent, int32_t action_node, Rng& rn
   SearchTree& tree = ws.tree;
   const int n = options_.particles_per_node;
   const int action = tree.action_index[action_node];
-  domain_.Transition(tree.Particles(parent), action, ws.moved, ws.outcome);
+  domain_.Transition(tree.Particles(parent), action, rng, ws.moved, ws.outcome);
 
   // Parent weights: the root's are the filter's, every other node is uniform after resampling.
   ws.weights.resize(n);

@@ -78,7 +78,7 @@ class PftDpwPlanner {
   int32_t SelectAction(int32_t belief, Rng& rng, TreeWorkspace& ws) const;
   // The subset of `actions` (a bit mask) whose expected immediate reward under belief node `b` is
   // the best (PlannerOptions::reward_ordered_widening).
-  uint32_t BestRewardActions(int32_t b, uint32_t actions, TreeWorkspace& ws) const;
+  uint32_t BestRewardActions(int32_t b, uint32_t actions, Rng& rng, TreeWorkspace& ws) const;
 
   const domain::Domain& domain_;
   const models::ObservationModel& model_;

@@ -13,6 +13,9 @@
 namespace vts::server {
 namespace {
 
+// The built-in domains' moves are deterministic and draw nothing from their Rng.
+Rng move_rng(0);
+
 using ::testing::HasSubstr;
 using testing::NewTestSession;
 using testing::TestAgentFactory;
@@ -41,7 +44,7 @@ void ExpectRoundTripIsExact(const std::string& model, int steps_before, int step
   std::optional<int> action;
   for (int t = 0; t < steps_before; ++t) {
     const int a = Decide(original, action, domain.Sense(state, env_rng), ws);
-    domain.Step(state, a);
+    domain.Step(state, a, move_rng);
     action = a;
   }
   original.last_call = AppliedCall{steps_before, 0x1234, "stored reply"};
@@ -56,7 +59,7 @@ void ExpectRoundTripIsExact(const std::string& model, int steps_before, int step
     const int a = Decide(original, action, o, ws);
     const int b = Decide(*restored, action, o, ws);
     ASSERT_EQ(a, b) << "step " << t;
-    domain.Step(state, a);
+    domain.Step(state, a, move_rng);
     action = a;
   }
   EXPECT_EQ(restored->agent->belief().particles.states, original.agent->belief().particles.states);

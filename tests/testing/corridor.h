@@ -45,7 +45,7 @@ class Corridor final : public domain::Domain {
   Eigen::VectorXf ActionVector(int a) const override {
     return Eigen::VectorXf::Constant(1, a == 0 ? -1.0f : 1.0f);
   }
-  void Transition(const StateMatrix& in, int a, StateMatrix& out,
+  void Transition(const StateMatrix& in, int a, Rng&, StateMatrix& out,
                   domain::TransitionOutcome& outcome) const override {
     out = in.array() + (a == 0 ? -1.0f : 1.0f);
     outcome.Resize(static_cast<int>(in.rows()));
@@ -54,9 +54,9 @@ class Corridor final : public domain::Domain {
       outcome.rewards[i] = outcome.terminal[i] ? 100.0f : -1.0f;
     }
   }
-  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> s, int a) const override {
+  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> s, int a, Rng&) const override {
     s[0] += a == 0 ? -1.0f : 1.0f;
-    return {s[0] >= 3.0f ? 100.0 : 0.0, s[0] >= 3.0f, false};
+    return {s[0] >= 3.0f ? 100.0 : 0.0, s[0] >= 3.0f, false, s[0] >= 3.0f, 0};
   }
   Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
   double RolloutValue(const ParticleSet&, Rng&) const override { return 0.0; }

@@ -76,44 +76,58 @@ TYPED_TEST_P(DomainConformance, InitialStatesHaveTheStateShapeLieInBoundsAndRepe
   EXPECT_EQ(this->Starts(5, 64), s);
 }
 
-TYPED_TEST_P(DomainConformance, TransitionKeepsShapesIsDeterministicAndMayAlias) {
+TYPED_TEST_P(DomainConformance, TransitionKeepsShapesIsDeterministicUnderASeedAndMayAlias) {
   const StateMatrix in = this->Starts(11);
   const int n = static_cast<int>(in.rows());
   for (int a = 0; a < this->spec_.num_actions; ++a) {
     StateMatrix out;
     domain::TransitionOutcome outcome;
-    this->domain_->Transition(in, a, out, outcome);
+    Rng rng(100 + a);
+    this->domain_->Transition(in, a, rng, out, outcome);
     ASSERT_EQ(out.rows(), n);
     ASSERT_EQ(out.cols(), this->spec_.state_dim);
     ASSERT_EQ(outcome.rewards.size(), n);
     ASSERT_EQ(static_cast<int>(outcome.terminal.size()), n);
     EXPECT_TRUE(outcome.rewards.allFinite());
+    for (int i = 0; i < n; ++i) {
+      EXPECT_TRUE((out.row(i).transpose().array() >= this->spec_.state_lower.array()).all() &&
+                  (out.row(i).transpose().array() <= this->spec_.state_upper.array()).all())
+          << "action " << a << " moved " << in.row(i) << " out of bounds to " << out.row(i);
+    }
     StateMatrix again;
     domain::TransitionOutcome outcome_again;
-    this->domain_->Transition(in, a, again, outcome_again);
+    Rng rng_again(100 + a);
+    this->domain_->Transition(in, a, rng_again, again, outcome_again);
     EXPECT_EQ(again, out) << "action " << a;
     EXPECT_EQ(outcome_again.rewards, outcome.rewards);
     EXPECT_EQ(outcome_again.terminal, outcome.terminal);
+    EXPECT_EQ(rng_again.state(), rng.state()) << "the same draws, the same count";
     StateMatrix aliased = in;
     domain::TransitionOutcome outcome_aliased;
-    this->domain_->Transition(aliased, a, aliased, outcome_aliased);
+    Rng rng_aliased(100 + a);
+    this->domain_->Transition(aliased, a, rng_aliased, aliased, outcome_aliased);
     EXPECT_EQ(aliased, out) << "action " << a << " with out aliasing in";
   }
 }
 
+// Step and Transition draw a row's noise the same way: stepping each row alone with the generator
+// that a batch transition leaves after the rows before it gives the batch's rows.
 TYPED_TEST_P(DomainConformance, StepMovesLikeTransition) {
   const StateMatrix in = this->Starts(13);
   for (int a = 0; a < this->spec_.num_actions; ++a) {
     StateMatrix out;
     domain::TransitionOutcome outcome;
-    this->domain_->Transition(in, a, out, outcome);
+    Rng batch_rng(200 + a);
+    this->domain_->Transition(in, a, batch_rng, out, outcome);
+    Rng step_rng(200 + a);
     for (int i = 0; i < in.rows(); ++i) {
       Eigen::RowVectorXf s = in.row(i);
-      const domain::EnvStep step = this->domain_->Step(s, a);
+      const domain::EnvStep step = this->domain_->Step(s, a, step_rng);
       EXPECT_EQ(s, out.row(i)) << "action " << a << " from " << in.row(i);
       EXPECT_EQ(step.reached_goal, outcome.terminal[i] != 0) << "action " << a;
       EXPECT_TRUE(std::isfinite(step.reward));
     }
+    EXPECT_EQ(step_rng.state(), batch_rng.state()) << "action " << a;
   }
 }
 
@@ -206,7 +220,7 @@ TYPED_TEST_P(DomainConformance, MirrorKeepsStartsAndWhatTheSensorReads) {
 
 REGISTER_TYPED_TEST_SUITE_P(DomainConformance, SpecIsConsistent,
                             InitialStatesHaveTheStateShapeLieInBoundsAndRepeatUnderASeed,
-                            TransitionKeepsShapesIsDeterministicAndMayAlias,
+                            TransitionKeepsShapesIsDeterministicUnderASeedAndMayAlias,
                             StepMovesLikeTransition, SensedObservationsAreValidAndRepeatUnderASeed,
                             RejectsMisshapenObservationsAndStaysUnchanged,
                             RolloutValueIsFiniteAndRepeatsUnderASeed, GreedyActionIsAnAction,

@@ -44,7 +44,7 @@ class ScriptedDomain final : public domain::Domain {
   Eigen::VectorXf ActionVector(int a) const override {
     return Eigen::VectorXf::Constant(1, static_cast<float>(a));
   }
-  void Transition(const StateMatrix& in, int a, StateMatrix& out,
+  void Transition(const StateMatrix& in, int a, Rng&, StateMatrix& out,
                   domain::TransitionOutcome& outcome) const override {
     const int n = static_cast<int>(in.rows());
     out.resize(n, 1);
@@ -56,10 +56,10 @@ class ScriptedDomain final : public domain::Domain {
       outcome.terminal[i] = m.terminal ? 1 : 0;
     }
   }
-  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> s, int a) const override {
+  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf> s, int a, Rng&) const override {
     const ScriptedMove& m = MoveFrom(s[0], a);
     s[0] = static_cast<float>(m.next);
-    return {m.reward, m.terminal, false};
+    return {m.reward, m.terminal, false, m.terminal, 0};
   }
   Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
   double RolloutValue(const ParticleSet& belief, Rng&) const override {

@@ -21,6 +21,7 @@ class ParticleFilterTest : public ::testing::Test {
   domain::FloorPositioning floor_;
   models::FloorOracleModel oracle_;
   ParticleFilter filter_{floor_, oracle_, FilterOptions{}};
+  Rng rng_for_predict{0};  // Floor's moves draw nothing
 };
 
 TEST_F(ParticleFilterTest, ProposalCountsFollowTheDecaySchedule) {
@@ -160,7 +161,7 @@ TEST_F(ParticleFilterTest, PredictMovesEveryParticleAndCountsSteps) {
   b.particles.Resize(2, 2);
   b.particles.states << 1.0f, 0.25f, 1.0f, 0.47f;
   b.particles.SetUniformWeights();
-  filter_.Predict(2, b);  // north
+  filter_.Predict(2, rng_for_predict, b);  // north
   EXPECT_FLOAT_EQ(b.particles.states(0, 1), 0.3f);
   EXPECT_FLOAT_EQ(b.particles.states(1, 1), 0.47f);  // blocked by the middle wall
   EXPECT_EQ(b.step, 1);
@@ -171,13 +172,13 @@ TEST_F(ParticleFilterTest, PredictDropsParticlesThatReachedTheGoal) {
   b.particles.Resize(2, 2);
   b.particles.states << 1.97f, 0.3f, 1.0f, 0.3f;  // the first one enters the goal (2, 0.25)
   b.particles.weights << 0.75f, 0.25f;
-  EXPECT_TRUE(filter_.Predict(0, b));  // east
+  EXPECT_TRUE(filter_.Predict(0, rng_for_predict, b));  // east
   EXPECT_FLOAT_EQ(b.particles.weights[0], 0.0f);
   EXPECT_FLOAT_EQ(b.particles.weights[1], 1.0f);
   // When every particle reaches the goal while the episode goes on, none is left.
   b.particles.states << 1.97f, 0.3f, 1.97f, 0.25f;
   b.particles.SetUniformWeights();
-  EXPECT_FALSE(filter_.Predict(0, b));
+  EXPECT_FALSE(filter_.Predict(0, rng_for_predict, b));
   EXPECT_FLOAT_EQ(b.particles.weights[0], 0.5f);
 }
 
@@ -189,14 +190,14 @@ TEST_F(ParticleFilterTest, HoldGoalParticlesKeepsThemWhereTheyWere) {
   b.particles.Resize(2, 2);
   b.particles.states << 1.97f, 0.3f, 1.0f, 0.3f;  // the first one enters the goal (2, 0.25)
   b.particles.weights << 0.75f, 0.25f;
-  EXPECT_TRUE(filter.Predict(0, b));  // east
+  EXPECT_TRUE(filter.Predict(0, rng_for_predict, b));  // east
   EXPECT_FLOAT_EQ(b.particles.states(0, 0), 1.97f);  // held, weight kept
   EXPECT_FLOAT_EQ(b.particles.weights[0], 0.75f);
   EXPECT_FLOAT_EQ(b.particles.states(1, 0), 1.05f);  // moved as before
   EXPECT_EQ(b.step, 1);
   // Even when every particle reaches the goal, the belief is not depleted.
   b.particles.states << 1.97f, 0.3f, 1.97f, 0.25f;
-  EXPECT_TRUE(filter.Predict(0, b));
+  EXPECT_TRUE(filter.Predict(0, rng_for_predict, b));
   EXPECT_FLOAT_EQ(b.particles.states(1, 0), 1.97f);
 }
 

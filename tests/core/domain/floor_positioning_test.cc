@@ -12,6 +12,9 @@
 namespace vts::domain {
 namespace {
 
+// The built-in domains' moves are deterministic and draw nothing from their Rng.
+Rng move_rng(0);
+
 using ::testing::FloatNear;
 using ::testing::HasSubstr;
 using vts::testing::IsOk;
@@ -102,9 +105,9 @@ TEST(FloorPositioningBoundaryTest, MiddleWallMayBeReachedButNotLeftVertically) {
 
   FloorPositioning floor;
   Eigen::RowVectorXf on_wall = State(1.0f, 0.5f);
-  EXPECT_TRUE(floor.Step(on_wall, kNorth).blocked);
-  EXPECT_TRUE(floor.Step(on_wall, kSouth).blocked);
-  EXPECT_FALSE(floor.Step(on_wall, kEast).blocked);
+  EXPECT_TRUE(floor.Step(on_wall, kNorth, move_rng).blocked);
+  EXPECT_TRUE(floor.Step(on_wall, kSouth, move_rng).blocked);
+  EXPECT_FALSE(floor.Step(on_wall, kEast, move_rng).blocked);
   EXPECT_FLOAT_EQ(on_wall[0], 1.05f);
   EXPECT_EQ(on_wall[1], 0.5f);
 }
@@ -131,12 +134,12 @@ TEST(FloorPositioningBoundaryTest, BandEdgesAreJudgedInDouble) {
   // 0.4f is 0.4000000059604645 > 0.4, so y = 0.4f lies strictly inside the band (0.4, 0.5) of the
   // wall at x = 0.4 (a float comparison with 0.4f would say it is on the edge, outside).
   Eigen::RowVectorXf s = State(0.38f, 0.4f);
-  EXPECT_TRUE(floor.Step(s, kEast).blocked);
+  EXPECT_TRUE(floor.Step(s, kEast, move_rng).blocked);
   EXPECT_NEAR(FloorPositioning::WallDistances(0.7f, 0.4f)[0], 0.7f - 0.4, 1e-7);
   // Moving south from 0.05f (0.0500000007450581) proposes 0.05f - 0.05 = 7.45e-10 > 0, not 0: the
   // agent stays strictly inside the lowest band, where the wall at x = 0.4 is seen.
   Eigen::RowVectorXf low = State(0.43f, 0.05f);
-  EXPECT_FALSE(floor.Step(low, kSouth).blocked);
+  EXPECT_FALSE(floor.Step(low, kSouth, move_rng).blocked);
   EXPECT_NEAR(low[1], 7.4505806e-10, 1e-15);
   EXPECT_NEAR(FloorPositioning::WallDistances(low[0], low[1])[0], 0.43f - 0.4, 1e-7);
 }
@@ -181,13 +184,13 @@ TEST(FloorPositioningTest, BlockedMoveStaysPutAndCostsShaping) {
   StateMatrix in(1, 2), out;
   in << 1.0f, 0.47f;
   TransitionOutcome outcome;
-  floor.Transition(in, kNorth, out, outcome);
+  floor.Transition(in, kNorth, move_rng, out, outcome);
   EXPECT_FLOAT_EQ(out(0, 0), 1.0f);
   EXPECT_FLOAT_EQ(out(0, 1), 0.47f);
   EXPECT_FLOAT_EQ(outcome.rewards[0], -1.0f);
   EXPECT_EQ(outcome.terminal[0], 0);
   Eigen::RowVectorXf s = State(1.0f, 0.47f);
-  const EnvStep step = floor.Step(s, kNorth);
+  const EnvStep step = floor.Step(s, kNorth, move_rng);
   EXPECT_TRUE(step.blocked);
   EXPECT_EQ(step.reward, 0.0);
 }
@@ -196,7 +199,7 @@ TEST(FloorPositioningTest, MoveIntoGoalThroughTheBoxWallIsAllowed) {
   FloorPositioning floor;
   // (1.97, 0.3) → (2.02, 0.3) leaves the box, but lies 0.054 from the goal (2, 0.25).
   Eigen::RowVectorXf s = State(1.97f, 0.3f);
-  const EnvStep step = floor.Step(s, kEast);
+  const EnvStep step = floor.Step(s, kEast, move_rng);
   EXPECT_TRUE(step.reached_goal);
   EXPECT_EQ(step.reward, 100.0);
   EXPECT_FLOAT_EQ(s[0], 2.02f);
@@ -207,14 +210,14 @@ TEST(FloorPositioningTest, GoalBelongsToTheCurrentFloor) {
   FloorPositioning floor;
   // On the upper floor the goal is (0, 0.75); (2, 0.75) is the trap there.
   Eigen::RowVectorXf upper = State(1.87f, 0.75f);
-  const EnvStep into_trap = floor.Step(upper, kEast);
+  const EnvStep into_trap = floor.Step(upper, kEast, move_rng);
   EXPECT_FALSE(into_trap.reached_goal);
   EXPECT_EQ(into_trap.reward, -100.0);  // entered the trap disc: distance 0.13 → 0.08
   // Moving on inside the trap costs nothing more: only entering is punished.
-  const EnvStep inside = floor.Step(upper, kEast);
+  const EnvStep inside = floor.Step(upper, kEast, move_rng);
   EXPECT_EQ(inside.reward, 0.0);
   Eigen::RowVectorXf near_goal = State(0.08f, 0.75f);
-  EXPECT_TRUE(floor.Step(near_goal, kWest).reached_goal);
+  EXPECT_TRUE(floor.Step(near_goal, kWest, move_rng).reached_goal);
 }
 
 TEST(FloorPositioningTest, DiscBoundaryFollowsTheReferenceEpsilon) {
@@ -230,7 +233,7 @@ TEST(FloorPositioningTest, PlannerRewardsPerParticle) {
       1.87f, 0.75f,    // enters the upper trap
       1.0f, 0.25f;     // plain move
   TransitionOutcome outcome;
-  floor.Transition(in, kEast, out, outcome);
+  floor.Transition(in, kEast, move_rng, out, outcome);
   EXPECT_FLOAT_EQ(outcome.rewards[0], 100.0f);
   EXPECT_FLOAT_EQ(outcome.rewards[1], -100.0f);
   EXPECT_FLOAT_EQ(outcome.rewards[2], -1.0f);
@@ -325,7 +328,7 @@ TEST(DomainFactoryTest, OverridesAndErrors) {
   auto domain = MakeDomain("floor", overrides);
   ASSERT_THAT(domain, IsOk());
   Eigen::RowVectorXf s = State(0.88f, 0.25f);
-  EXPECT_EQ((*domain)->Step(s, kEast).reward, -100.0);  // distance 0.12 → 0.07: entered
+  EXPECT_EQ((*domain)->Step(s, kEast, move_rng).reward, -100.0);  // distance 0.12 → 0.07: entered
   EXPECT_THAT(MakeDomain("maze"), StatusIs(absl::StatusCode::kInvalidArgument,
                                            HasSubstr("unknown domain 'maze'")));
   TaskOverrides bad;

@@ -16,6 +16,9 @@
 namespace vts::domain {
 namespace {
 
+// The built-in domains' moves are deterministic and draw nothing from their Rng.
+Rng move_rng(0);
+
 using ::testing::FloatNear;
 using ::testing::HasSubstr;
 using vts::testing::IsOk;
@@ -54,7 +57,7 @@ TEST(LightDarkTest, FreeSpaceAndSolidBand) {
 TEST(LightDarkTest, MoveIntoThePocketReachesTheGoal) {
   const LightDark ld;
   Eigen::RowVectorXf s = State(4.2f, 0.35f, 0.0f);
-  const EnvStep step = ld.Step(s, kSouth);  // (4.2, 0.15): inside the goal pocket
+  const EnvStep step = ld.Step(s, kSouth, move_rng);  // (4.2, 0.15): inside the goal pocket
   EXPECT_TRUE(step.reached_goal);
   EXPECT_FALSE(step.blocked);
   EXPECT_DOUBLE_EQ(step.reward, 100.0);
@@ -66,7 +69,7 @@ TEST(LightDarkTest, MoveIntoThePocketReachesTheGoal) {
 TEST(LightDarkTest, MoveIntoTheSolidBandIsBlockedAndKeepsTheHeading) {
   const LightDark ld;
   Eigen::RowVectorXf s = State(3.0f, 0.35f, kPi / 2);
-  const EnvStep step = ld.Step(s, kSouth);  // (3.0, 0.15): solid
+  const EnvStep step = ld.Step(s, kSouth, move_rng);  // (3.0, 0.15): solid
   EXPECT_TRUE(step.blocked);
   EXPECT_DOUBLE_EQ(step.reward, 0.0);
   EXPECT_FLOAT_EQ(s[0], 3.0f);
@@ -74,15 +77,15 @@ TEST(LightDarkTest, MoveIntoTheSolidBandIsBlockedAndKeepsTheHeading) {
   EXPECT_FLOAT_EQ(s[2], kPi / 2);
   // Sideways out of a pocket into the band is blocked too: (1.9, 0.1) east → (2.1, 0.1).
   Eigen::RowVectorXf p = State(1.9f, 0.1f, 0.0f);
-  EXPECT_TRUE(ld.Step(p, kEast).blocked);
+  EXPECT_TRUE(ld.Step(p, kEast, move_rng).blocked);
 }
 
 TEST(LightDarkTest, ArenaBoundsBlock) {
   const LightDark ld;
   Eigen::RowVectorXf s = State(8.4f, 1.4f, 0.0f);
-  EXPECT_TRUE(ld.Step(s, kNorthEast).blocked);  // (8.6, 1.6)
-  EXPECT_TRUE(ld.Step(s, kEast).blocked);       // (8.6, 1.4)
-  EXPECT_FALSE(ld.Step(s, kWest).blocked);      // (8.2, 1.4)
+  EXPECT_TRUE(ld.Step(s, kNorthEast, move_rng).blocked);  // (8.6, 1.6)
+  EXPECT_TRUE(ld.Step(s, kEast, move_rng).blocked);       // (8.6, 1.4)
+  EXPECT_FALSE(ld.Step(s, kWest, move_rng).blocked);      // (8.2, 1.4)
   EXPECT_FLOAT_EQ(s[2], kPi);                   // heading west
 }
 
@@ -90,7 +93,7 @@ TEST(LightDarkTest, SuccessfulMoveSetsTheHeading) {
   const LightDark ld;
   for (int a = 0; a < 8; ++a) {
     Eigen::RowVectorXf s = State(5.0f, 1.0f, 0.0f);
-    ASSERT_FALSE(ld.Step(s, a).blocked);
+    ASSERT_FALSE(ld.Step(s, a, move_rng).blocked);
     EXPECT_THAT(s[2], FloatNear(a * kPi / 4, 1e-5)) << "action " << a;
   }
 }
@@ -98,14 +101,14 @@ TEST(LightDarkTest, SuccessfulMoveSetsTheHeading) {
 TEST(LightDarkTest, TrapCostsEveryStepAndDoesNotEndTheEpisode) {
   const LightDark ld;
   Eigen::RowVectorXf s = State(1.7f, 0.35f);
-  EnvStep step = ld.Step(s, kSouth);  // (1.7, 0.15): trap pocket [1.5, 2]
+  EnvStep step = ld.Step(s, kSouth, move_rng);  // (1.7, 0.15): trap pocket [1.5, 2]
   EXPECT_DOUBLE_EQ(step.reward, -100.0);
   EXPECT_FALSE(step.reached_goal);
   EXPECT_FALSE(ld.IsTerminal(s));
-  step = ld.Step(s, kSouth);  // (1.7, -0.05): outside the arena, blocked, not in the trap
+  step = ld.Step(s, kSouth, move_rng);  // (1.7, -0.05): outside the arena, blocked, not in the trap
   EXPECT_TRUE(step.blocked);
   EXPECT_DOUBLE_EQ(step.reward, 0.0);
-  step = ld.Step(s, kEast);  // (1.9, 0.15): still in the trap: costs again
+  step = ld.Step(s, kEast, move_rng);  // (1.9, 0.15): still in the trap: costs again
   EXPECT_DOUBLE_EQ(step.reward, -100.0);
 }
 
@@ -118,7 +121,7 @@ TEST(LightDarkTest, TransitionRewardsShapingAndTerminalMask) {
       3.0f, 1.0f, 0.0f;     // → free move
   StateMatrix out;
   TransitionOutcome outcome;
-  ld.Transition(in, kSouth, out, outcome);
+  ld.Transition(in, kSouth, move_rng, out, outcome);
   EXPECT_FLOAT_EQ(outcome.rewards[0], 100.0f);
   EXPECT_FLOAT_EQ(outcome.rewards[1], -100.0f);
   EXPECT_FLOAT_EQ(outcome.rewards[2], -1.0f);
@@ -138,7 +141,7 @@ TEST(LightDarkTest, GoalOverrideMakesTheDefaultPocketOrdinarySpace) {
   LightDarkTask task;
   task.goal = Rect{6.5f, 0.0f, 0.5f, 0.25f};
   const LightDark other(task);
-  other.Transition(in.topRows(1), kSouth, out, outcome);
+  other.Transition(in.topRows(1), kSouth, move_rng, out, outcome);
   EXPECT_FLOAT_EQ(out(0, 0), 4.2f);  // blocked by the arena's south edge
   EXPECT_FLOAT_EQ(out(0, 1), 0.1f);
 }
@@ -149,9 +152,9 @@ TEST(LightDarkTest, ExtraTrapsAndGoalOverride) {
   task.goal = Rect{6.5f, 0.0f, 0.5f, 0.25f};  // the east trap pocket becomes the goal
   const LightDark ld(task);
   Eigen::RowVectorXf s = State(2.1f, 0.4f);
-  EXPECT_DOUBLE_EQ(ld.Step(s, kNorth).reward, -100.0);  // (2.1, 0.6) in the extra trap
+  EXPECT_DOUBLE_EQ(ld.Step(s, kNorth, move_rng).reward, -100.0);  // (2.1, 0.6) in the extra trap
   Eigen::RowVectorXf g = State(6.7f, 0.35f);
-  const EnvStep step = ld.Step(g, kSouth);  // goal and (still) trap pocket: +100 - 100
+  const EnvStep step = ld.Step(g, kSouth, move_rng);  // goal and (still) trap pocket: +100 - 100
   EXPECT_TRUE(step.reached_goal);
   EXPECT_DOUBLE_EQ(step.reward, 0.0);
 }

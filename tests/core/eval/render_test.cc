@@ -19,6 +19,9 @@
 namespace vts::eval {
 namespace {
 
+// The built-in domains' moves are deterministic and draw nothing from their Rng.
+Rng move_rng(0);
+
 using vts::testing::IsOk;
 using vts::testing::StatusIs;
 
@@ -47,7 +50,7 @@ EpisodeTrace WalkEast(const domain::Domain& domain, Eigen::RowVectorXf state, in
       plan.root_actions.push_back({a, a == chosen ? 50.0 : 10.0 - a, a == chosen ? 60 : 5});
     }
     trace.plans.push_back(plan);
-    domain.Step(state, 0);
+    domain.Step(state, 0, move_rng);
     trace.rewards.push_back(t + 1 == steps ? 100.0 : 0.0);
   }
   trace.true_states.push_back(state);

@@ -177,7 +177,7 @@ class Fork final : public domain::Domain {
   const domain::DomainSpec& spec() const override { return spec_; }
   void SampleInitialStates(Rng&, int n, StateMatrix& out) const override { out.setZero(n, 1); }
   Eigen::VectorXf ActionVector(int a) const override { return Eigen::VectorXf::Constant(1, a); }
-  void Transition(const StateMatrix& in, int a, StateMatrix& out,
+  void Transition(const StateMatrix& in, int a, Rng&, StateMatrix& out,
                   domain::TransitionOutcome& outcome) const override {
     out = in;
     outcome.Resize(static_cast<int>(in.rows()));
@@ -188,7 +188,7 @@ class Fork final : public domain::Domain {
       outcome.rewards[i] = start ? (a == 0 ? 0.0f : 10.0f) : (a == 0 ? 50.0f : -50.0f);
     }
   }
-  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf>, int) const override { return {}; }
+  domain::EnvStep Step(Eigen::Ref<Eigen::RowVectorXf>, int, Rng&) const override { return {}; }
   Observation Sense(StateRow s, Rng&) const override { return Observation::FromValues({s[0]}); }
   double RolloutValue(const ParticleSet&, Rng&) const override { return 0.0; }
   bool IsTerminal(StateRow s) const override { return s[0] == 2.0f; }
