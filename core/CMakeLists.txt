@@ -17,10 +17,16 @@ add_library(vts_core
   domain/floor_positioning.cc
   domain/hallway_renderer.cc
   domain/image_dataset.cc
+  domain/geodesic_field.cc
   domain/light_dark.cc
+  domain/world.cc
+  domain/world_geometry.cc
+  domain/world_sensor.cc
+  domain/world_spec.cc
   models/floor_oracle_model.cc
   models/oracle_factory.cc
   models/timed_observation_model.cc
+  models/world_analytic_model.cc
   belief/particle_belief.cc
   belief/particle_filter.cc
   planner/pft_dpw.cc
