@@ -50,6 +50,7 @@ add_library(vts_models
   models/mlp_floor_model.cc
   models/model_loader.cc
   models/model_repository.cc
+  models/world_bundle.cc
 )
 target_link_libraries(vts_models
   PUBLIC vts_core nlohmann_json::nlohmann_json absl::status absl::statusor absl::strings

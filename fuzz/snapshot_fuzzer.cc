@@ -13,14 +13,14 @@
 #include <string>
 
 #include "fuzz/fuzz_env.h"
-#include "server/digest.h"
+#include "core/util/digest.h"
 
 namespace vts::fuzz {
 namespace {
 
 void CheckSnapshot(uint8_t control, std::string bytes) {
   if (control & 1) {
-    const uint64_t digest = server::Fnv1a64(bytes);
+    const uint64_t digest = Fnv1a64(bytes);
     bytes.append("\xA1\x06", 2);  // field 100, fixed64
     for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((digest >> (8 * i)) & 0xff));
   }

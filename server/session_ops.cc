@@ -12,7 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/models/timed_observation_model.h"
 #include "core/util/status_macros.h"
-#include "server/digest.h"
+#include "core/util/digest.h"
 #include "wire/proto_convert.h"
 
 namespace vts::server {

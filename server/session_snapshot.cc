@@ -3,7 +3,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/util/status_macros.h"
-#include "server/digest.h"
+#include "core/util/digest.h"
 #include "wire/client_text.h"
 #include "wire/proto_convert.h"
 

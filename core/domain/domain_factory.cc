@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
 #include "core/domain/light_dark.h"
+#include "core/domain/world.h"
 #include "core/util/status_macros.h"
 
 namespace vts::domain {
@@ -83,7 +84,16 @@ absl::StatusOr<std::unique_ptr<Domain>> MakeLightDark(const TaskOverrides& overr
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<Domain>> MakeDomain(absl::string_view name,
-                                                   const TaskOverrides& overrides) {
+                                                   const TaskOverrides& overrides,
+                                                   std::shared_ptr<const WorldSpec> world) {
+  if (world != nullptr) {
+    if (world->name != name) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("world '", world->name, "' is not domain '", name, "'"));
+    }
+    VTS_ASSIGN_OR_RETURN(std::unique_ptr<World> w, World::Create(std::move(world), overrides));
+    return w;
+  }
   if (name == "floor") return MakeFloor(overrides);
   if (name == "lightdark") return MakeLightDark(overrides, ImageNoise::kSaltPepper);
   if (name == "lightdark-occlusion") return MakeLightDark(overrides, ImageNoise::kOcclusion);

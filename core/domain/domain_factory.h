@@ -11,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/domain/domain.h"
+#include "core/domain/world_spec.h"
 
 namespace vts::domain {
 
@@ -29,8 +30,11 @@ struct TaskOverrides {
   bool empty() const { return extra_traps.empty() && !goal.has_value(); }
 };
 
-// INVALID_ARGUMENT for an unknown name or overrides the domain cannot take (saying which).
-absl::StatusOr<std::unique_ptr<Domain>> MakeDomain(absl::string_view name,
-                                                   const TaskOverrides& overrides = {});
+// INVALID_ARGUMENT for an unknown name or overrides the domain cannot take (saying which). With
+// `world` (a model that carries its world file), the World domain of that file, whose name must
+// be `name`.
+absl::StatusOr<std::unique_ptr<Domain>> MakeDomain(
+    absl::string_view name, const TaskOverrides& overrides = {},
+    std::shared_ptr<const WorldSpec> world = nullptr);
 
 }  // namespace vts::domain

@@ -4,6 +4,7 @@
 #include "core/models/lightdark_model.h"
 #include "core/models/mlp_floor_model.h"
 #include "core/models/oracle_factory.h"
+#include "core/models/world_bundle.h"
 #include "core/util/status_macros.h"
 
 namespace vts::models {
@@ -16,6 +17,7 @@ absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
     return loaded;
   }
   VTS_ASSIGN_OR_RETURN(const Bundle bundle, ReadBundle(path_or_oracle, domain));
+  VTS_ASSIGN_OR_RETURN(loaded.world, ReadBundleWorld(bundle.path, bundle.manifest));
   if (bundle.manifest.contains(kAgentDefaultsKey)) {
     loaded.agent_defaults = bundle.manifest[kAgentDefaultsKey];
   }

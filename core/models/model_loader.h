@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/status/statusor.h"
+#include "core/domain/world_spec.h"
 #include "core/models/bundle.h"
 #include "core/models/observation_model.h"
 
@@ -23,6 +24,8 @@ namespace vts::models {
 struct LoadedModel {
   std::shared_ptr<const ObservationModel> model;
   nlohmann::json agent_defaults;
+  // The world the bundle carries (world_bundle.h); null for the built-in domains' models.
+  std::shared_ptr<const domain::WorldSpec> world;
 };
 
 // `path_or_oracle`: "oracle" or a bundle folder. `domain`: the DomainSpec::name the caller will use

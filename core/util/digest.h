@@ -7,7 +7,7 @@
 #include <cstdint>
 #include "absl/strings/string_view.h"
 
-namespace vts::server {
+namespace vts {
 
 inline uint64_t Fnv1a64(absl::string_view bytes) {
   uint64_t hash = 0xcbf29ce484222325ull;
@@ -15,4 +15,4 @@ inline uint64_t Fnv1a64(absl::string_view bytes) {
   return hash;
 }
 
-}  // namespace vts::server
+}  // namespace vts
