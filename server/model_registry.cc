@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -62,6 +63,25 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir,
     sources.push_back({info.name, info.domain, info.path, Fingerprint(info.path),
                        [info]() { return models::LoadModel(info.path, info.domain); }});
   }
+  // Each world's analytic model, on the world file of its newest version.
+  std::map<std::string, const models::BundleInfo*> newest;
+  for (const models::BundleInfo& info : selection.serve) {
+    const auto split = models::SplitModelName(info.name);
+    if (!split || domain::IsReservedWorldName(info.domain) || info.domain.empty()) continue;
+    const auto n = models::VersionNumber(split->second);
+    const auto it = newest.find(split->first);
+    if (n && (it == newest.end() ||
+              *n > *models::VersionNumber(models::SplitModelName(it->second->name)->second))) {
+      newest[split->first] = &info;
+    }
+  }
+  for (const auto& [world, info] : newest) {
+    const std::string name = absl::StrCat(world, "/", models::kAnalyticVersion);
+    sources.push_back({name, info->domain, info->path, Fingerprint(info->path),
+                       [name, path = info->path]() {
+                         return models::LoadAnalyticWorldModel(path, name);
+                       }});
+  }
   for (const auto& [name, error] : selection.errors) {
     sources.push_back({name, "", "", error.ToString(),
                        [error = error]() -> absl::StatusOr<models::LoadedModel> { return error; }});
@@ -78,7 +98,9 @@ absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
   VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded, source.load());
   entry.model = std::make_shared<models::TimedObservationModel>(std::move(loaded.model));
   VTS_ASSIGN_OR_RETURN(entry.defaults, agent::TunedAgentOptions(loaded.agent_defaults, source.name));
-  VTS_ASSIGN_OR_RETURN(std::unique_ptr<domain::Domain> d, domain::MakeDomain(source.domain));
+  entry.world = loaded.world;
+  VTS_ASSIGN_OR_RETURN(std::unique_ptr<domain::Domain> d,
+                       domain::MakeDomain(source.domain, {}, entry.world));
   entry.default_domain = std::move(d);
 
   VTS_ASSIGN_OR_RETURN(auto agent,

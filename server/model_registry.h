@@ -1,8 +1,10 @@
 // File: model_registry.h
 // The models a server hosts, and how that set changes while it serves. ListModelSources is the one
 // place that decides what is served: the analytic oracle of every domain that has one
-// ("floor/oracle") and the bundles models/<name>/<version>/ that the RepositoryPolicy selects
-// (core/models/model_repository.h), named "<name>/<version>".
+// ("floor/oracle"), the bundles models/<name>/<version>/ that the RepositoryPolicy selects
+// (core/models/model_repository.h), named "<name>/<version>", and for every world among them
+// "<world>/analytic", the analytic model on the world file of its newest selected version (a
+// replica keeps the world it loaded it with until it restarts: live sessions need the same one).
 //
 // ModelRegistry::Load loads and warms (one real plan) every source not loaded yet. One that fails
 // is kept with its error, so ListModels shows an operator why a bundle on disk takes no sessions,
@@ -27,6 +29,7 @@
 #include "absl/status/statusor.h"
 #include "core/agent/agent.h"
 #include "core/domain/domain.h"
+#include "core/domain/world_spec.h"
 #include "core/models/model_loader.h"
 #include "core/models/model_repository.h"
 
@@ -46,6 +49,9 @@ struct ModelEntry {
   std::string domain_name;
   std::shared_ptr<const models::ObservationModel> model;
   std::shared_ptr<const domain::Domain> default_domain;  // the domain without task overrides
+  // The world file the model plans in (a world bundle or "<world>/analytic"); null for the
+  // built-in domains, which MakeDomain makes by name.
+  std::shared_ptr<const domain::WorldSpec> world;
   // What a session starts from before its settings: the bundle's agent_defaults over the paper's.
   agent::AgentOptions defaults;
 };

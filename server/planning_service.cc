@@ -9,6 +9,7 @@
 #include "server/planning_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/models/world_bundle.h"
 #include "core/util/status_macros.h"
 #include "server/auth.h"
 #include "server/call.h"
@@ -213,6 +214,11 @@ grpc::ServerUnaryReactor* PlanningService::Reset(grpc::CallbackServerContext* ct
       const Eigen::VectorXf v = session.agent->domain().ActionVector(a);
       resp->add_action_vectors()->mutable_values()->Assign(v.data(), v.data() + v.size());
     }
+    resp->mutable_state_lower()->Assign(spec.state_lower.data(),
+                                        spec.state_lower.data() + spec.state_lower.size());
+    resp->mutable_state_upper()->Assign(spec.state_upper.data(),
+                                        spec.state_upper.data() + spec.state_upper.size());
+    if (entry->world != nullptr) resp->set_world_digest(domain::WorldDigest(*entry->world));
     wire::SettingsToProto(session.agent->options().planner, resp->mutable_settings());
     wire::FilterSettingsToProto(session.agent->options().filter, resp->mutable_filter());
     return absl::OkStatus();
@@ -376,6 +382,15 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
       info->set_image_height(spec.image_height);
       info->set_image_width(spec.image_width);
       info->set_image_channels(spec.image_channels);
+      info->mutable_state_lower()->Assign(spec.state_lower.data(),
+                                          spec.state_lower.data() + spec.state_lower.size());
+      info->mutable_state_upper()->Assign(spec.state_upper.data(),
+                                          spec.state_upper.data() + spec.state_upper.size());
+      for (int a = 0; a < spec.num_actions; ++a) {
+        const Eigen::VectorXf v = entry.default_domain->ActionVector(a);
+        info->add_action_vectors()->mutable_values()->Assign(v.data(), v.data() + v.size());
+      }
+      if (entry.world != nullptr) info->set_world_digest(domain::WorldDigest(*entry.world));
       return info;
     };
     for (const RegistryListing::Served& served : listing.served) {
@@ -392,6 +407,34 @@ grpc::ServerUnaryReactor* PlanningService::ListModels(grpc::CallbackServerContex
       info->set_domain(failed.domain);
       info->set_error(failed.error.ToString());
     }
+  }
+  call->Done(st);
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlanningService::GetWorld(grpc::CallbackServerContext* ctx,
+                                                    const v1::GetWorldRequest* req,
+                                                    v1::GetWorldResponse* resp) {
+  Call* call = new Call("GetWorld", "", metrics_, options_.log_requests);
+  if (!Admit(*ctx, call)) return call;
+  absl::Status st = CheckReady();
+  if (st.ok()) st = wire::CheckNameLength("model", req->model());
+  absl::StatusOr<std::shared_ptr<const ModelEntry>> entry = absl::UnknownError("");
+  if (st.ok()) st = (entry = registry_.FindForNewSession(req->model())).status();
+  if (st.ok() && (*entry)->world == nullptr) {
+    st = absl::FailedPreconditionError(
+        absl::StrCat("model: ", wire::QuoteClientText(req->model()), " plans in the built-in domain '",
+                     (*entry)->domain_name, "', which has no world file"));
+  }
+  if (st.ok()) {
+    const domain::WorldSpec& world = *(*entry)->world;
+    resp->set_model((*entry)->name);
+    resp->set_world_json(world.source);
+    if (world.sensor == domain::SensorType::kImage) {
+      resp->set_map_name(world.image.map);
+      resp->set_map_png(world.image.map_png.data(), world.image.map_png.size());
+    }
+    resp->set_digest(domain::WorldDigest(world));
   }
   call->Done(st);
   return call;

@@ -90,6 +90,9 @@ class PlanningService final : public v1::PlannerService::CallbackService {
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* ctx,
                                        const v1::ListModelsRequest* req,
                                        v1::ListModelsResponse* resp) override;
+  grpc::ServerUnaryReactor* GetWorld(grpc::CallbackServerContext* ctx,
+                                     const v1::GetWorldRequest* req,
+                                     v1::GetWorldResponse* resp) override;
 
  private:
   friend class Call;

@@ -35,7 +35,7 @@ absl::StatusOr<std::unique_ptr<agent::Agent>> MakeSessionAgent(const ModelEntry&
   std::shared_ptr<const domain::Domain> domain = entry.default_domain;  // shared when unchanged
   if (!task.empty()) {
     absl::StatusOr<std::unique_ptr<domain::Domain>> custom =
-        domain::MakeDomain(entry.domain_name, task);
+        domain::MakeDomain(entry.domain_name, task, entry.world);
     if (!custom.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("task: ", custom.status().message()));
     }

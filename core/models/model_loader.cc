@@ -4,6 +4,7 @@
 #include "core/models/lightdark_model.h"
 #include "core/models/mlp_floor_model.h"
 #include "core/models/oracle_factory.h"
+#include "core/models/world_analytic_model.h"
 #include "core/models/world_bundle.h"
 #include "core/util/status_macros.h"
 
@@ -33,6 +34,28 @@ absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
     return absl::InvalidArgumentError(absl::StrCat("model bundle ", path_or_oracle,
                                                    " has unknown architecture type '", type, "'"));
   }
+  return loaded;
+}
+
+absl::StatusOr<std::string> BundleDomain(const std::string& path) {
+  VTS_ASSIGN_OR_RETURN(const Bundle bundle, ReadBundle(path));
+  const auto domain = bundle.manifest.find("domain");
+  if (domain == bundle.manifest.end() || !domain->is_string()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": manifest.json has no domain string"));
+  }
+  return domain->get<std::string>();
+}
+
+absl::StatusOr<LoadedModel> LoadAnalyticWorldModel(const std::string& bundle_path,
+                                                   const std::string& name) {
+  VTS_ASSIGN_OR_RETURN(const Bundle bundle, ReadBundle(bundle_path));
+  LoadedModel loaded;
+  VTS_ASSIGN_OR_RETURN(loaded.world, ReadBundleWorld(bundle.path, bundle.manifest));
+  if (loaded.world == nullptr) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model bundle ", bundle_path, " carries no world file"));
+  }
+  loaded.model = std::make_shared<WorldAnalyticModel>(loaded.world, name);
   return loaded;
 }
 

@@ -33,6 +33,14 @@ struct LoadedModel {
 absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
                                       const std::string& domain = "floor");
 
+// The analytic model (world_analytic_model.h) of the world that the bundle in `bundle_path`
+// carries, named `name` ("<world>/analytic"); INVALID_ARGUMENT for a bundle without a world.
+absl::StatusOr<LoadedModel> LoadAnalyticWorldModel(const std::string& bundle_path,
+                                                   const std::string& name);
+
+// The manifest's domain of the bundle in `path` (a world bundle's is its world's name).
+absl::StatusOr<std::string> BundleDomain(const std::string& path);
+
 // LoadModel's model alone, for callers that run no agent (inference tests, training checks).
 absl::StatusOr<std::shared_ptr<const ObservationModel>> LoadObservationModel(
     const std::string& path_or_oracle, const std::string& domain = "floor");

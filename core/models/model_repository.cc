@@ -110,11 +110,12 @@ Selection SelectBundles(const std::vector<BundleInfo>& found, const RepositoryPo
     const auto split = SplitModelName(info.name);
     if (!split.has_value()) continue;  // ListBundles names every entry <name>/<version>
     if (!allow.empty() && allow.count(split->first) == 0) continue;
-    if (split->second == kLatestVersion) {
+    if (split->second == kLatestVersion || split->second == kAnalyticVersion) {
       selection.errors.emplace_back(
           info.name, absl::InvalidArgumentError(absl::StrCat(
-                         info.path, ": 'latest' is the alias of the highest version, not a "
-                                    "version folder name; rename it v<N>")));
+                         info.path, ": '", split->second,
+                         "' is a reserved model name (the highest version, or a world's analytic "
+                         "model), not a version folder name; rename it v<N>")));
       continue;
     }
     candidates.push_back(&info);

@@ -22,6 +22,9 @@
 namespace vts::models {
 
 inline constexpr char kLatestVersion[] = "latest";
+// "<world>/analytic": a world's analytic model, on the world file of its newest version (reserved
+// like "latest": never a folder).
+inline constexpr char kAnalyticVersion[] = "analytic";
 
 // N for "vN" (1 to 9 digits); nullopt for any other version name.
 std::optional<int64_t> VersionNumber(absl::string_view version);
