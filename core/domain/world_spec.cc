@@ -1,6 +1,8 @@
 #include "core/domain/world_spec.h"
 
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -12,6 +14,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/util/digest.h"
 #include "core/util/status_macros.h"
 
 namespace vts::domain {
@@ -376,6 +379,13 @@ bool ValidName(const std::string& name) {
 }
 
 }  // namespace
+
+std::string WorldDigest(const WorldSpec& world) {
+  const std::string map(world.image.map_png.begin(), world.image.map_png.end());
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016" PRIx64, Fnv1a64(world.source + map));
+  return hex;
+}
 
 bool IsReservedWorldName(const std::string& name) {
   return name == "floor" || name == "lightdark" || name == "lightdark-occlusion";

@@ -120,6 +120,11 @@ absl::StatusOr<WorldSpec> LoadWorldFile(const std::string& path);
 // "..", no absolute paths), at most `max_bytes` long.
 WorldFileReader FolderReader(const std::string& folder, int max_bytes);
 
+// 16 hex digits of FNV-1a 64 over the world file's text, then the map picture's bytes: what a
+// bundle records and GetWorld sends, so a client knows it simulates the server's world (an
+// accident guard, not a cryptographic hash).
+std::string WorldDigest(const WorldSpec& world);
+
 // The world names the built-in domains take; a world may not use them.
 bool IsReservedWorldName(const std::string& name);
 

@@ -1,12 +1,9 @@
 #include "core/models/world_bundle.h"
 
-#include <cinttypes>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "absl/strings/str_cat.h"
-#include "core/util/digest.h"
 #include "core/util/status_macros.h"
 
 namespace vts::models {
@@ -24,13 +21,6 @@ absl::Status WriteFile(const std::filesystem::path& path, const std::string& byt
 
 }  // namespace
 
-std::string WorldDigest(const domain::WorldSpec& world) {
-  const std::string map(world.image.map_png.begin(), world.image.map_png.end());
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016" PRIx64, Fnv1a64(world.source + map));
-  return hex;
-}
-
 absl::Status WriteBundleWorld(const domain::WorldSpec& world, const std::string& dir,
                               nlohmann::json& manifest) {
   VTS_RETURN_IF_ERROR(WriteFile(std::filesystem::path(dir) / kWorldFile, world.source));
@@ -41,7 +31,7 @@ absl::Status WriteBundleWorld(const domain::WorldSpec& world, const std::string&
   }
   manifest["domain"] = world.name;
   manifest[kWorldKey] = kWorldFile;
-  manifest[kWorldDigestKey] = WorldDigest(world);
+  manifest[kWorldDigestKey] = domain::WorldDigest(world);
   return absl::OkStatus();
 }
 
@@ -63,12 +53,12 @@ absl::StatusOr<std::shared_ptr<const domain::WorldSpec>> ReadBundleWorld(
   }
   const auto digest = manifest.find(kWorldDigestKey);
   if (digest == manifest.end() || !digest->is_string() ||
-      digest->get<std::string>() != WorldDigest(*world)) {
+      digest->get<std::string>() != domain::WorldDigest(*world)) {
     return absl::InvalidArgumentError(absl::StrCat(
         dir, ": the world file or its map is not the one the bundle was trained on (world_digest ",
         digest != manifest.end() && digest->is_string() ? digest->get<std::string>().substr(0, 16)
                                                         : "missing",
-        ", files ", WorldDigest(*world), ")"));
+        ", files ", domain::WorldDigest(*world), ")"));
   }
   const auto domain = manifest.find("domain");
   if (domain == manifest.end() || !domain->is_string() || domain->get<std::string>() != world->name) {

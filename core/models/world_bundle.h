@@ -16,12 +16,8 @@
 namespace vts::models {
 
 inline constexpr char kWorldKey[] = "world";                // the world file's name in the bundle
-inline constexpr char kWorldDigestKey[] = "world_digest";  // WorldDigest of what it holds
+inline constexpr char kWorldDigestKey[] = "world_digest";  // domain::WorldDigest of its files
 inline constexpr char kWorldFile[] = "world.json";
-
-// 16 hex digits of FNV-1a 64 over the world file's text, then the map picture's bytes (an
-// accident guard, not a cryptographic hash).
-std::string WorldDigest(const domain::WorldSpec& world);
 
 // Copies the world's file and map picture into `dir` and records both in `manifest` (the
 // "domain" key becomes the world's name).
