@@ -11,7 +11,7 @@ target_link_libraries(vts_channel PUBLIC gRPC::grpc++ absl::status absl::statuso
   PRIVATE absl::flags absl::strings vts_warnings)
 target_include_directories(vts_channel PUBLIC ${PROJECT_SOURCE_DIR})
 
-add_library(vts_client remote_controller.cc session_calls.cc)
+add_library(vts_client remote_controller.cc session_calls.cc world_fetch.cc)
 target_link_libraries(vts_client PUBLIC vts_eval vts_wire vts_proto gRPC::grpc++
   PRIVATE vts_warnings)
 

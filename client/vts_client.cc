@@ -18,6 +18,7 @@
 #include "client/channel_credentials.h"
 #include "client/channel.h"
 #include "client/remote_controller.h"
+#include "client/world_fetch.h"
 #include "core/domain/domain_factory.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
@@ -32,9 +33,13 @@ ABSL_FLAG(int, max_retries, 8,
           "retries of a call that failed UNAVAILABLE or ABORTED (exponential backoff; safe: "
           "decisions carry expected_step)");
 ABSL_FLAG(std::string, domain, "floor",
-          "domain simulated on the client: floor, lightdark or lightdark-occlusion");
+          "built-in domain simulated on the client: floor, lightdark or lightdark-occlusion (a "
+          "world model's world comes from the server, or from --world)");
 ABSL_FLAG(std::string, model, "oracle",
-          "model name on the server ('oracle' means <domain>/oracle)");
+          "model name on the server ('oracle' means <domain>/oracle; a world model such as "
+          "two_rooms/v1 is simulated in the world the server sends, GetWorld)");
+ABSL_FLAG(std::string, world, "",
+          "simulate this vts.world/v1 file instead of fetching the model's world");
 ABSL_FLAG(int, episodes, 10, "number of episodes");
 ABSL_FLAG(int, concurrency, 1, "episodes run in parallel, one session each");
 ABSL_FLAG(uint64_t, seed, 1, "evaluation seed; episode seeds derive from it as in vts-eval");
@@ -50,9 +55,7 @@ namespace {
 
 absl::Status Run() {
   using namespace vts;
-  const std::string domain_name = absl::GetFlag(FLAGS_domain);
-  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
-                       domain::MakeDomain(domain_name));
+  std::string domain_name = absl::GetFlag(FLAGS_domain);
   client::RemoteOptions remote;
   remote.model = absl::GetFlag(FLAGS_model);
   if (remote.model == "oracle") remote.model = domain_name + "/oracle";
@@ -77,6 +80,17 @@ absl::Status Run() {
       client::MakeChannel(absl::GetFlag(FLAGS_server), *credentials, 0, *token);
   if (!channel.ok()) return channel.status();
   std::shared_ptr<v1::PlannerService::StubInterface> stub = v1::PlannerService::NewStub(*channel);
+  // The world simulated here: a given file, the world a world model plans in, or a built-in.
+  std::shared_ptr<const domain::WorldSpec> world;
+  if (const std::string file = absl::GetFlag(FLAGS_world); !file.empty()) {
+    VTS_ASSIGN_OR_RETURN(domain::WorldSpec spec, domain::LoadWorldFile(file));
+    world = std::make_shared<const domain::WorldSpec>(std::move(spec));
+  } else if (!client::IsBuiltInModel(remote.model)) {
+    VTS_ASSIGN_OR_RETURN(world, client::FetchWorld(*stub, remote.model));
+  }
+  if (world != nullptr) domain_name = world->name;
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
+                       domain::MakeDomain(domain_name, {}, world));
 
   std::vector<eval::EpisodeResult> results(episodes);
   std::vector<double> round_trips;

@@ -59,6 +59,7 @@ target_link_libraries(vts_models
 add_library(vts_eval
   domain/floor_render.cc
   domain/light_dark_render.cc
+  domain/world_render.cc
   domain/map_picture.cc
   eval/belief_spread.cc
   eval/environment.cc

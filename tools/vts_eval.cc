@@ -17,14 +17,19 @@
 #include "core/eval/render.h"
 #include "core/eval/report.h"
 #include "core/models/model_loader.h"
+#include "core/models/world_analytic_model.h"
 #include "core/util/command_line.h"
 #include "core/util/progress_bar.h"
 #include "core/util/status_macros.h"
 
-ABSL_FLAG(std::string, domain, "floor", "domain: floor, lightdark or lightdark-occlusion");
+ABSL_FLAG(std::string, domain, "floor",
+          "built-in domain: floor, lightdark or lightdark-occlusion (a world bundle or --world "
+          "brings its own)");
 ABSL_FLAG(std::string, model_dir, "oracle",
-          "a model bundle folder (models/<domain>/<version>), or 'oracle' for the domain's "
-          "analytic model");
+          "a model bundle folder (models/<domain>/<version>; a world bundle plans in the world it "
+          "carries), 'oracle' for a built-in domain's analytic model, or 'analytic' with --world");
+ABSL_FLAG(std::string, world, "",
+          "a vts.world/v1 file (docs/worlds.md) to plan in with --model_dir analytic");
 ABSL_FLAG(std::string, planner, "vts", "vts (PFT-DPW) or greedy (certainty-equivalent baseline)");
 ABSL_FLAG(int, episodes, 100, "number of episodes");
 ABSL_FLAG(int, first_episode, 0,
@@ -80,12 +85,36 @@ void OverrideIfSet(const absl::Flag<std::optional<T>>& flag, T& option) {
 
 absl::Status Run() {
   using namespace vts;
-  const std::string domain_name = absl::GetFlag(FLAGS_domain);
-  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
-                       domain::MakeDomain(domain_name));
+  std::string domain_name = absl::GetFlag(FLAGS_domain);
   const std::string model_flag = absl::GetFlag(FLAGS_model_dir);
-  VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded,
-                       models::LoadModel(model_flag, domain->spec().name));
+  const std::string world_flag = absl::GetFlag(FLAGS_world);
+  models::LoadedModel loaded;
+  if (!world_flag.empty()) {
+    if (model_flag != "analytic") {
+      return absl::InvalidArgumentError(
+          "--world goes with --model_dir analytic (a trained world bundle carries its world)");
+    }
+    VTS_ASSIGN_OR_RETURN(domain::WorldSpec spec, domain::LoadWorldFile(world_flag));
+    auto world = std::make_shared<const domain::WorldSpec>(std::move(spec));
+    loaded.world = world;
+    loaded.model = std::make_shared<models::WorldAnalyticModel>(world, world->name + "/analytic");
+    domain_name = world->name;
+  } else if (model_flag == "analytic") {
+    return absl::InvalidArgumentError("--model_dir analytic needs --world FILE");
+  } else if (model_flag != "oracle") {
+    VTS_ASSIGN_OR_RETURN(const std::string bundle_domain, models::BundleDomain(model_flag));
+    if (!domain::IsReservedWorldName(bundle_domain)) {  // a world bundle: its world's domain
+      domain_name = bundle_domain;
+      VTS_ASSIGN_OR_RETURN(loaded, models::LoadModel(model_flag, domain_name));
+    }
+  }
+  VTS_ASSIGN_OR_RETURN(std::shared_ptr<const domain::Domain> domain,
+                       domain::MakeDomain(domain_name, {}, loaded.world));
+  if (loaded.model == nullptr) {
+    // A built-in domain's model is checked against its spec's name ("lightdark" for both
+    // Light-Dark variants).
+    VTS_ASSIGN_OR_RETURN(loaded, models::LoadModel(model_flag, domain->spec().name));
+  }
   std::shared_ptr<const models::ObservationModel> model = loaded.model;
 
   VTS_ASSIGN_OR_RETURN(agent::AgentOptions options,
@@ -140,7 +169,7 @@ absl::Status Run() {
       overrides.extra_traps.push_back(
           domain::Region{r.x, r.y, 0.0f, r.width, r.height});
     }
-    VTS_ASSIGN_OR_RETURN(auto made, domain::MakeDomain(domain_name, overrides));
+    VTS_ASSIGN_OR_RETURN(auto made, domain::MakeDomain(domain_name, overrides, loaded.world));
     return std::shared_ptr<const domain::Domain>(std::move(made));
   };
   auto run_episode = [&](int slot) -> absl::Status {
@@ -176,6 +205,7 @@ absl::Status Run() {
   if (!json_path.empty()) {
     nlohmann::json config = {{"domain", domain_name},
                              {"model", absl::GetFlag(FLAGS_model_dir)},
+                             {"world", world_flag},
                              {"planner", planner_name},
                              {"seed", seed},
                              {"first_episode", first},

@@ -11,6 +11,7 @@
 #include "core/domain/floor_render.h"
 #include "core/domain/light_dark_render.h"
 #include "core/domain/map_picture.h"
+#include "core/domain/world_render.h"
 #include "core/eval/belief_spread.h"
 #include "core/eval/q_chart.h"
 #include "core/util/status_macros.h"
@@ -32,6 +33,9 @@ absl::StatusOr<cv::Mat> DrawMap(const domain::Domain& domain, const domain::MapL
   if (const auto* light_dark = dynamic_cast<const domain::LightDark*>(&domain)) {
     return domain::DrawLightDark(*light_dark, layers, observation);
   }
+  if (const auto* world = dynamic_cast<const domain::World*>(&domain)) {
+    return domain::RenderWorld(*world, layers, observation);
+  }
   return absl::UnimplementedError(
       absl::StrCat("no renderer for domain '", domain.spec().name, "'"));
 }
@@ -39,9 +43,14 @@ absl::StatusOr<cv::Mat> DrawMap(const domain::Domain& domain, const domain::MapL
 std::vector<domain::LegendEntry> Legend(const domain::Domain& domain,
                                         const domain::MapLayers& layers) {
   std::vector<domain::LegendEntry> entries = domain::LayerLegend(layers);
-  const std::vector<domain::LegendEntry> own =
-      dynamic_cast<const domain::FloorPositioning*>(&domain) != nullptr ? domain::FloorLegend()
-                                                                        : domain::LightDarkLegend();
+  std::vector<domain::LegendEntry> own;
+  if (dynamic_cast<const domain::FloorPositioning*>(&domain) != nullptr) {
+    own = domain::FloorLegend();
+  } else if (const auto* world = dynamic_cast<const domain::World*>(&domain)) {
+    own = domain::WorldLegend(*world);
+  } else {
+    own = domain::LightDarkLegend();
+  }
   entries.insert(entries.end(), own.begin(), own.end());
   return entries;
 }
