@@ -46,6 +46,7 @@ add_library(vts_models
   models/bundle.cc
   models/lightdark_arch.cc
   models/lightdark_model.cc
+  models/manifest_fields.cc
   models/mlp.cc
   models/mlp_floor_model.cc
   models/model_loader.cc

@@ -3,33 +3,43 @@
 // fails its load instead of silently planning with the paper's value.
 #include "core/agent/tuned_options.h"
 
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <type_traits>
 
 #include "absl/strings/str_cat.h"
+#include "core/models/manifest_fields.h"
+#include "core/util/status_macros.h"
 
 namespace vts::agent {
 namespace {
 
 using Json = nlohmann::json;
 
-// One section's fields: each setter returns false when the JSON value has the wrong kind.
+// One section's fields: each setter reads the JSON value `v` named `path` through
+// core/models/manifest_fields.h (kind and range of the field's C++ type: 4294967297 does not wrap
+// into an int) and refuses it naming the path and the rule.
 template <typename Options>
-using Fields = std::map<std::string, std::function<bool(const Json&, Options&)>>;
+using Fields = std::map<std::string, std::function<absl::Status(const Json& v,
+                                                                const std::string& path,
+                                                                Options&)>>;
 
 template <typename Options, typename T>
-std::function<bool(const Json&, Options&)> Field(T Options::*member) {
-  return [member](const Json& v, Options& o) {
+std::function<absl::Status(const Json&, const std::string&, Options&)> Field(T Options::*member) {
+  return [member](const Json& v, const std::string& path, Options& o) -> absl::Status {
     if constexpr (std::is_same_v<T, bool>) {
-      if (!v.is_boolean()) return false;
+      VTS_ASSIGN_OR_RETURN(o.*member, models::JsonBool(v, path));
     } else if constexpr (std::is_integral_v<T>) {
-      if (!v.is_number_integer()) return false;
+      VTS_ASSIGN_OR_RETURN(const int64_t x, models::JsonInt(v, path, std::numeric_limits<T>::min(),
+                                                            std::numeric_limits<T>::max()));
+      o.*member = static_cast<T>(x);
     } else {
-      if (!v.is_number()) return false;
+      VTS_ASSIGN_OR_RETURN(const double x, models::JsonNumber(v, path));  // finite
+      o.*member = static_cast<T>(x);
     }
-    o.*member = v.get<T>();
-    return true;
+    return absl::OkStatus();
   };
 }
 
@@ -75,10 +85,7 @@ absl::Status ApplySection(const Json& section, const Fields<Options>& fields,
     if (it == fields.end()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ".", key, " is not an option"));
     }
-    if (!it->second(value, options)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ".", key, " is ", value.dump().substr(0, 40), "; not a number of its kind"));
-    }
+    VTS_RETURN_IF_ERROR(it->second(value, absl::StrCat(path, ".", key), options));
   }
   return absl::OkStatus();
 }

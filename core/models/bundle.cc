@@ -7,6 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/models/manifest_fields.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 namespace {
@@ -14,6 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr char kMagic[8] = {'V', 'T', 'S', 'W', 'G', 'T', '0', '1'};
 constexpr int64_t kMaxElements = int64_t{1} << 28;
+constexpr size_t kMaxLayers = 64;  // per network, in a manifest's architecture
+constexpr int64_t kMaxWidth = 65536;
 
 uint64_t Fnv1a(const char* data, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -149,46 +153,51 @@ absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& exp
   if (!fs::is_directory(dir)) {
     return absl::NotFoundError(absl::StrCat("model bundle folder ", dir, " not found"));
   }
-  const fs::path manifest_path = fs::path(dir) / kManifestFile;
-  std::ifstream in(manifest_path);
-  if (!in) {
+  const std::string manifest_path = (fs::path(dir) / kManifestFile).string();
+  if (!fs::exists(manifest_path)) {
     return absl::NotFoundError(absl::StrCat("model bundle ", dir, " has no ", kManifestFile));
   }
   Bundle bundle;
   bundle.path = dir;
-  bundle.manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  const nlohmann::json& m = bundle.manifest;
-  if (m.is_discarded() || !m.is_object()) {
-    return absl::DataLossError(absl::StrCat(manifest_path.string(), " is not valid JSON"));
+  VTS_ASSIGN_OR_RETURN(bundle.manifest, ParseManifest(manifest_path));
+  // Every field below is read through manifest_fields.h; its errors name the field and the rule.
+  const auto in_manifest = [&manifest_path](const absl::Status& s) {
+    return absl::Status(s.code(), absl::StrCat(manifest_path, ": ", s.message()));
+  };
+  absl::StatusOr<ManifestObject> m = ManifestObject::Of(bundle.manifest, "");
+  if (!m.ok()) return in_manifest(m.status());
+  absl::StatusOr<std::string> domain = m->String("domain");
+  if (!domain.ok()) return in_manifest(domain.status());
+  if (!expected_domain.empty() && *domain != expected_domain) {
+    return absl::InvalidArgumentError(absl::StrCat("model bundle ", dir, " is for domain '",
+                                                   *domain, "', not '", expected_domain, "'"));
   }
-  if (!m.contains("domain") || !m["domain"].is_string()) {
-    return absl::InvalidArgumentError(absl::StrCat(manifest_path.string(), " has no domain"));
+  absl::StatusOr<ManifestObject> weights = m->Object("weights");
+  if (!weights.ok()) return in_manifest(weights.status());
+  absl::StatusOr<std::string> file = weights->String("file");
+  if (!file.ok()) return in_manifest(file.status());
+  if (file->empty() || *file == "." || *file == ".." || file->find('/') != std::string::npos) {
+    return in_manifest(absl::InvalidArgumentError(
+        absl::StrCat("weights.file is ", DescribeJson(*file),
+                     "; must be the name of a file in the bundle folder")));
   }
-  const std::string domain = m["domain"].get<std::string>();
-  if (!expected_domain.empty() && domain != expected_domain) {
-    return absl::InvalidArgumentError(absl::StrCat("model bundle ", dir, " is for domain '", domain,
-                                                   "', not '", expected_domain, "'"));
+  absl::StatusOr<ManifestObject> listed = weights->Object("tensors");
+  if (!listed.ok()) return in_manifest(listed.status());
+  // Every listed shape is read before the weights file, so that a bad manifest is reported as such.
+  std::map<std::string, std::vector<int64_t>> shapes;
+  for (const auto& [name, shape_json] : listed->json().items()) {
+    absl::StatusOr<std::vector<int64_t>> shape = listed->IntArray(name, 0, 8, 0, kMaxElements);
+    if (!shape.ok()) return in_manifest(shape.status());
+    shapes[name] = std::move(*shape);
   }
-  if (!m.contains("weights") || !m["weights"].is_object() || !m["weights"].contains("file") ||
-      !m["weights"]["file"].is_string() || !m["weights"].contains("tensors") ||
-      !m["weights"]["tensors"].is_object()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(manifest_path.string(), " lacks weights.file / weights.tensors"));
-  }
-  const std::string weights_path =
-      (fs::path(dir) / m["weights"]["file"].get<std::string>()).string();
+  const std::string weights_path = (fs::path(dir) / *file).string();
   auto tensors = ReadWeights(weights_path);
   if (!tensors.ok()) return tensors.status();
-  const nlohmann::json& listed = m["weights"]["tensors"];
-  for (const auto& [name, shape_json] : listed.items()) {
+  for (const auto& [name, shape] : shapes) {
     auto it = tensors->find(name);
     if (it == tensors->end()) {
       return absl::InvalidArgumentError(
           absl::StrCat("tensor ", name, " is in the manifest but not in ", weights_path));
-    }
-    std::vector<int64_t> shape;
-    if (shape_json.is_array()) {
-      for (const auto& d : shape_json) shape.push_back(d.is_number_integer() ? d.get<int64_t>() : -1);
     }
     if (shape != it->second.shape) {
       return absl::InvalidArgumentError(absl::StrCat("tensor ", name, " has shape ",
@@ -198,7 +207,7 @@ absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& exp
     }
   }
   for (const auto& [name, t] : *tensors) {
-    if (!listed.contains(name)) {
+    if (shapes.count(name) == 0) {
       return absl::InvalidArgumentError(
           absl::StrCat("tensor ", name, " in ", weights_path, " is not in the manifest"));
     }
@@ -207,36 +216,25 @@ absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& exp
   return bundle;
 }
 
+absl::StatusOr<std::string> ArchitectureType(const nlohmann::json& manifest) {
+  VTS_ASSIGN_OR_RETURN(const ManifestObject m, ManifestObject::Of(manifest, ""));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject architecture, m.Object("architecture"));
+  return architecture.String("type");
+}
+
 absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, const char* key,
                                             size_t min_size) {
-  const nlohmann::json* list = architecture.contains(key) ? &architecture[key] : nullptr;
-  if (list == nullptr || !list->is_array() || list->size() < min_size) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("architecture.", key, " must list ", min_size, " or more widths"));
-  }
-  std::vector<int> widths;
-  for (const nlohmann::json& x : *list) {
-    if (!x.is_number_integer() || x.get<int>() <= 0 || x.get<int>() > 65536) {
-      return absl::InvalidArgumentError(absl::StrCat("architecture.", key, " has a bad width"));
-    }
-    widths.push_back(x.get<int>());
-  }
-  return widths;
+  VTS_ASSIGN_OR_RETURN(const ManifestObject a, ManifestObject::Of(architecture, "architecture"));
+  VTS_ASSIGN_OR_RETURN(const std::vector<int64_t> widths,
+                       a.IntArray(key, min_size, kMaxLayers + 1, 1, kMaxWidth));
+  return std::vector<int>(widths.begin(), widths.end());
 }
 
 absl::Status ReadNormalization(const nlohmann::json& normalization, const char* key, int size,
                                float* out) {
-  const nlohmann::json& j = normalization;
-  if (!j.contains(key) || !j[key].is_array() || static_cast<int>(j[key].size()) != size) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("normalization.", key, " must be an array of ", size, " numbers"));
-  }
-  for (int k = 0; k < size; ++k) {
-    if (!j[key][k].is_number()) {
-      return absl::InvalidArgumentError(absl::StrCat("normalization.", key, " is not numeric"));
-    }
-    out[k] = j[key][k].get<float>();
-  }
+  VTS_ASSIGN_OR_RETURN(const ManifestObject n, ManifestObject::Of(normalization, "normalization"));
+  VTS_ASSIGN_OR_RETURN(const std::vector<double> values, n.NumberArray(key, size));
+  for (int k = 0; k < size; ++k) out[k] = static_cast<float>(values[k]);
   return absl::OkStatus();
 }
 
@@ -277,17 +275,17 @@ absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_di
     if (!name.is_directory() || hidden(name.path())) continue;
     for (const auto& version : fs::directory_iterator(name.path(), ec)) {
       if (hidden(version.path())) continue;
-      std::ifstream in(version.path() / kManifestFile);
-      if (!in) continue;
-      const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
-      const bool readable = !m.is_discarded() && m.is_object();
+      const fs::path manifest = version.path() / kManifestFile;
+      if (!fs::exists(manifest, ec)) continue;
       BundleInfo info;
       info.name = absl::StrCat(name.path().filename().string(), "/",
                                version.path().filename().string());
       info.path = version.path().string();
-      if (readable) {
-        info.domain = m.value("domain", "");
-        if (m.contains("training")) info.training = m["training"];
+      // Whatever is wrong with the manifest, the bundle is listed; ReadBundle says what.
+      if (absl::StatusOr<nlohmann::json> m = ParseManifest(manifest.string()); m.ok()) {
+        const ManifestObject root = *ManifestObject::Of(*m, "");
+        info.domain = root.OptionalString("domain", "").value_or("");
+        if (const nlohmann::json* training = root.Find("training")) info.training = *training;
       }
       found.push_back(std::move(info));
     }

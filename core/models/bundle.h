@@ -49,19 +49,26 @@ absl::StatusOr<TensorMap> ReadWeights(const std::string& file);
 absl::Status WriteBundle(const std::string& dir, nlohmann::json manifest, const TensorMap& tensors);
 
 // Reads and checks a bundle folder: NOT_FOUND for a missing folder, manifest or weights file;
-// DATA_LOSS for unparsable JSON or a damaged weights file; INVALID_ARGUMENT when the weights do not
-// match the manifest's tensor list (names or shapes) or `expected_domain` (if not empty) differs.
+// DATA_LOSS for unparsable JSON or a damaged weights file; INVALID_ARGUMENT for a manifest field
+// of the wrong kind or out of range (domain, weights.file, weights.tensors: the message names the
+// file, the field and the rule), when the weights do not match the manifest's tensor list (names
+// or shapes) or `expected_domain` (if not empty) differs. Like every reader of a manifest, it
+// reads the fields through core/models/manifest_fields.h and throws nothing.
 absl::StatusOr<Bundle> ReadBundle(const std::string& dir, const std::string& expected_domain = "");
 
+// The manifest's architecture.type, by which LoadModel picks the concrete model;
+// INVALID_ARGUMENT unless architecture is an object and type a string.
+absl::StatusOr<std::string> ArchitectureType(const nlohmann::json& manifest);
+
 // The concrete models' reading of their architecture: the list of layer widths `key` of the
-// manifest's "architecture" object, at least `min_size` of them, each in [1, 65536];
-// INVALID_ARGUMENT naming the key otherwise.
+// manifest's "architecture" object, at least `min_size` and at most 65 of them, each an integer in
+// [1, 65536]; INVALID_ARGUMENT naming the key (or the entry) and the rule otherwise.
 absl::StatusOr<std::vector<int>> ReadWidths(const nlohmann::json& architecture, const char* key,
                                             size_t min_size);
 
 // Their reading of their normalization constants: the array `key` of the manifest's
-// "normalization" object, exactly `size` numbers, into out[0..size); INVALID_ARGUMENT naming the
-// key otherwise.
+// "normalization" object, exactly `size` finite numbers, into out[0..size) (untouched on error);
+// INVALID_ARGUMENT naming the key (or the entry) and the rule otherwise.
 absl::Status ReadNormalization(const nlohmann::json& normalization, const char* key, int size,
                                float* out);
 
@@ -80,8 +87,8 @@ struct BundleInfo {
 };
 
 // Lists models_dir/<name>/<version>/manifest.json entries, sorted by name. A manifest that does not
-// parse is listed all the same (domain empty), so that loading it fails loudly instead of the
-// bundle silently not existing. Folders whose name starts with '.' are skipped (a version being
+// parse, or whose domain is not a string, is listed all the same (domain empty), so that loading
+// it fails loudly instead of the bundle silently not existing. Folders whose name starts with '.' are skipped (a version being
 // copied in). NOT_FOUND if models_dir is missing.
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir);
 

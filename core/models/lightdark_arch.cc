@@ -6,6 +6,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/models/lightdark_model.h"
+#include "core/models/manifest_fields.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 namespace {
@@ -98,9 +100,11 @@ Json LightDarkArchitecture::ToJson() const {
 }
 
 absl::StatusOr<LightDarkArchitecture> LightDarkArchitecture::FromJson(const Json& j) {
-  if (!j.is_object() || j.value("type", "") != kLightDarkArchitectureType) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("manifest architecture.type must be '", kLightDarkArchitectureType, "'"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject o, ManifestObject::Of(j, "architecture"));
+  VTS_ASSIGN_OR_RETURN(const std::string type, o.String("type"));
+  if (type != kLightDarkArchitectureType) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture.type is ", DescribeJson(type),
+                                                   "; must be '", kLightDarkArchitectureType, "'"));
   }
   LightDarkArchitecture a;
   for (const auto& [key, member] : ListMembers()) {
@@ -108,18 +112,10 @@ absl::StatusOr<LightDarkArchitecture> LightDarkArchitecture::FromJson(const Json
     if (!v.ok()) return v.status();
     a.*member = *v;
   }
-  for (const char* key : {"image_size", "latent_dim", "noise_dim"}) {
-    if (!j.contains(key) || !j[key].is_number_integer()) {
-      return absl::InvalidArgumentError(absl::StrCat("manifest architecture needs integer ", key));
-    }
-  }
-  if (!j.contains("pointwise") || !j["pointwise"].is_boolean()) {
-    return absl::InvalidArgumentError("manifest architecture needs boolean pointwise");
-  }
-  a.image_size = j["image_size"].get<int>();
-  a.latent_dim = j["latent_dim"].get<int>();
-  a.noise_dim = j["noise_dim"].get<int>();
-  a.pointwise = j["pointwise"].get<bool>();
+  VTS_ASSIGN_OR_RETURN(a.image_size, o.Int("image_size", 1, 4096));
+  VTS_ASSIGN_OR_RETURN(a.latent_dim, o.Int("latent_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.noise_dim, o.Int("noise_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.pointwise, o.Bool("pointwise"));
   if (absl::Status s = a.Validate(); !s.ok()) return s;
   return a;
 }
@@ -131,7 +127,7 @@ Json LightDarkNormalization::ToJson() const {
 }
 
 absl::StatusOr<LightDarkNormalization> LightDarkNormalization::FromJson(const Json& j) {
-  if (!j.is_object()) return absl::InvalidArgumentError("manifest lacks a normalization object");
+  VTS_RETURN_IF_ERROR(ManifestObject::Of(j, "normalization").status());
   LightDarkNormalization n;
   const std::vector<std::tuple<const char*, float*, int>> fields = {
       {"pixel_mean", n.pixel_mean, 3}, {"pixel_std", n.pixel_std, 3},

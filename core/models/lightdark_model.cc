@@ -12,6 +12,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/hallway_renderer.h"
+#include "core/models/manifest_fields.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 namespace {
@@ -83,14 +85,18 @@ void StandardizeInPlace(float* v, int n) {
 }
 
 absl::StatusOr<std::unique_ptr<LightDarkModel>> LightDarkModel::FromBundle(const Bundle& bundle) {
-  const Json& m = bundle.manifest;
-  if (m.value("domain", "") != "lightdark") {
-    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " is for domain '",
-                                                   m.value("domain", ""), "', not 'lightdark'"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject m, ManifestObject::Of(bundle.manifest, ""));
+  VTS_ASSIGN_OR_RETURN(const std::string domain, m.String("domain"));
+  if (domain != "lightdark") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bundle ", bundle.path, " is for domain '", domain, "', not 'lightdark'"));
   }
-  auto arch = LightDarkArchitecture::FromJson(m.contains("architecture") ? m["architecture"] : Json());
+  VTS_ASSIGN_OR_RETURN(const ManifestObject architecture, m.Object("architecture"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject normalization, m.Object("normalization"));
+  VTS_ASSIGN_OR_RETURN(const std::string name, m.OptionalString("name", bundle.path));
+  auto arch = LightDarkArchitecture::FromJson(architecture.json());
   if (!arch.ok()) return arch.status();
-  auto norm = LightDarkNormalization::FromJson(m.contains("normalization") ? m["normalization"] : Json());
+  auto norm = LightDarkNormalization::FromJson(normalization.json());
   if (!norm.ok()) return norm.status();
   std::unique_ptr<LightDarkModel> model(new LightDarkModel());
   model->arch_ = *arch;
@@ -127,7 +133,7 @@ absl::StatusOr<std::unique_ptr<LightDarkModel>> LightDarkModel::FromBundle(const
   if (!sigma) return s;
   model->g_sigma_.resize(f);
   for (int k = 0; k < f; ++k) model->g_sigma_[k] = std::exp(sigma->data[k]);
-  model->specs_ = {m.value("name", bundle.path), "lightdark", 3, arch->m_dim() + f, true};
+  model->specs_ = {name, "lightdark", 3, arch->m_dim() + f, true};
   return model;
 }
 

@@ -7,6 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
+#include "core/models/manifest_fields.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 namespace {
@@ -77,9 +79,11 @@ Json FloorArchitecture::ToJson() const {
 }
 
 absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
-  if (!j.is_object() || j.value("type", "") != kFloorArchitectureType) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("manifest architecture.type must be '", kFloorArchitectureType, "'"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject o, ManifestObject::Of(j, "architecture"));
+  VTS_ASSIGN_OR_RETURN(const std::string type, o.String("type"));
+  if (type != kFloorArchitectureType) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture.type is ", DescribeJson(type),
+                                                   "; must be '", kFloorArchitectureType, "'"));
   }
   FloorArchitecture a;
   for (const auto& [key, member] : std::vector<std::pair<const char*, std::vector<int> FloorArchitecture::*>>{
@@ -90,18 +94,9 @@ absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
     if (!v.ok()) return v.status();
     a.*member = *v;
   }
-  if (!j.contains("latent_dim") || !j["latent_dim"].is_number_integer() ||
-      !j.contains("noise_dim") || !j["noise_dim"].is_number_integer()) {
-    return absl::InvalidArgumentError("manifest architecture needs integer latent_dim, noise_dim");
-  }
-  a.latent_dim = j["latent_dim"].get<int>();
-  a.noise_dim = j["noise_dim"].get<int>();
-  if (j.contains("fold_floors")) {
-    if (!j["fold_floors"].is_boolean()) {
-      return absl::InvalidArgumentError("manifest architecture.fold_floors must be true or false");
-    }
-    a.fold_floors = j["fold_floors"].get<bool>();
-  }
+  VTS_ASSIGN_OR_RETURN(a.latent_dim, o.Int("latent_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.noise_dim, o.Int("noise_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.fold_floors, o.OptionalBool("fold_floors", false));
   if (absl::Status s = a.Validate(); !s.ok()) return s;
   return a;
 }
@@ -127,7 +122,7 @@ Json FloorNormalization::ToJson() const {
 }
 
 absl::StatusOr<FloorNormalization> FloorNormalization::FromJson(const Json& j) {
-  if (!j.is_object()) return absl::InvalidArgumentError("manifest lacks a normalization object");
+  VTS_RETURN_IF_ERROR(ManifestObject::Of(j, "normalization").status());
   FloorNormalization n;
   for (absl::Status s : {ReadNormalization(j, "state_mean", 2, n.state_mean.data()),
                          ReadNormalization(j, "state_scale", 2, n.state_scale.data()),
@@ -142,17 +137,18 @@ absl::StatusOr<FloorNormalization> FloorNormalization::FromJson(const Json& j) {
 }
 
 absl::StatusOr<std::unique_ptr<MlpFloorModel>> MlpFloorModel::FromBundle(const Bundle& bundle) {
-  const Json& m = bundle.manifest;
-  if (m.value("domain", "") != "floor") {
-    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " is for domain '",
-                                                   m.value("domain", ""), "', not 'floor'"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject m, ManifestObject::Of(bundle.manifest, ""));
+  VTS_ASSIGN_OR_RETURN(const std::string domain, m.String("domain"));
+  if (domain != "floor") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bundle ", bundle.path, " is for domain '", domain, "', not 'floor'"));
   }
-  if (!m.contains("architecture")) {
-    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " has no architecture"));
-  }
-  auto arch = FloorArchitecture::FromJson(m["architecture"]);
+  VTS_ASSIGN_OR_RETURN(const ManifestObject architecture, m.Object("architecture"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject normalization, m.Object("normalization"));
+  VTS_ASSIGN_OR_RETURN(const std::string name, m.OptionalString("name", bundle.path));
+  auto arch = FloorArchitecture::FromJson(architecture.json());
   if (!arch.ok()) return arch.status();
-  auto norm = FloorNormalization::FromJson(m.contains("normalization") ? m["normalization"] : Json());
+  auto norm = FloorNormalization::FromJson(normalization.json());
   if (!norm.ok()) return norm.status();
   std::unique_ptr<MlpFloorModel> model(new MlpFloorModel());
   model->arch_ = *arch;
@@ -170,7 +166,7 @@ absl::StatusOr<std::unique_ptr<MlpFloorModel>> MlpFloorModel::FromBundle(const B
     return absl::InvalidArgumentError("bundle lacks tensor g_log_sigma of shape [4]");
   }
   for (int k = 0; k < 4; ++k) model->g_sigma_[k] = std::exp(sigma->second.data[k]);
-  model->specs_ = {m.value("name", bundle.path), "floor", 2, arch->z_obs.back() + 4, true};
+  model->specs_ = {name, "floor", 2, arch->z_obs.back() + 4, true};
   return model;
 }
 

@@ -22,10 +22,7 @@ absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
   if (bundle.manifest.contains(kAgentDefaultsKey)) {
     loaded.agent_defaults = bundle.manifest[kAgentDefaultsKey];
   }
-  const std::string type =
-      bundle.manifest.contains("architecture") && bundle.manifest["architecture"].is_object()
-          ? bundle.manifest["architecture"].value("type", "")
-          : "";
+  VTS_ASSIGN_OR_RETURN(const std::string type, ArchitectureType(bundle.manifest));
   if (type == kFloorArchitectureType) {
     VTS_ASSIGN_OR_RETURN(loaded.model, MlpFloorModel::FromBundle(bundle));
   } else if (type == kLightDarkArchitectureType) {

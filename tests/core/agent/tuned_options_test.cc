@@ -147,5 +147,29 @@ TEST(TunedAgentOptionsTest, RefusesWhatIsNotAnOptionNamingTheBundleAndKey) {
   refused({{"filter", {{"roughening", 2.0}}}}, "roughening is 2");
 }
 
+// A number of the right kind but past the field's C++ type is refused naming the rule, not
+// wrapped (4294967297 read into an int was 1, a valid max_queries) nor made infinite.
+TEST(TunedAgentOptionsTest, RefusesNumbersPastTheirFieldsTypeNamingTheRule) {
+  const auto refused = [](const Json& defaults, const std::string& fragment) {
+    EXPECT_THAT(TunedAgentOptions(defaults, "models/x/v9"),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(fragment)))
+        << defaults.dump();
+  };
+  refused({{"planner", {{"max_queries", (int64_t{1} << 32) + 1}}}},
+          "models/x/v9: agent_defaults.planner.max_queries is 4294967297; must be an integer in "
+          "[-2147483648, 2147483647]");
+  refused({{"filter", {{"num_particles", -(int64_t{1} << 32) + 60}}}},
+          "agent_defaults.filter.num_particles is -4294967236; must be an integer in "
+          "[-2147483648, 2147483647]");
+  refused({{"planner", {{"max_queries", Json::parse("18446744073709551615")}}}},
+          "planner.max_queries is 18446744073709551615; must be an integer");
+  refused({{"planner", {{"exploration", 1e300}}}},
+          "agent_defaults.planner.exploration is 1e+300; must be a finite number");
+  refused({{"filter", {{"reseed_below", Json::array({-2.5})}}}},
+          "agent_defaults.filter.reseed_below is an array of 1; must be a finite number");
+  refused({{"filter", {{"hold_goal_particles", nullptr}}}},
+          "agent_defaults.filter.hold_goal_particles is null; must be an integer in");
+}
+
 }  // namespace
 }  // namespace vts::agent

@@ -1,12 +1,18 @@
 // Tests for the model bundle format and LoadObservationModel: a save-then-load round trip gives
-// bit-identical outputs, and every damaged bundle fails with its own status code and message.
+// bit-identical outputs, and every damaged bundle fails with its own status code and message; a
+// manifest field of the wrong kind or range fails the load naming the field and the rule, and
+// never throws (core/models/manifest_fields.h).
 #include "core/models/bundle.h"
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/models/lightdark_model.h"
 #include "core/models/model_loader.h"
 #include "tests/core/models/test_bundle.h"
 #include "tests/testing/status_matchers.h"
@@ -211,6 +217,156 @@ TEST_F(BundleTest, ListsABundleWhoseManifestDoesNotParse) {
               StatusIs(absl::StatusCode::kDataLoss));
 }
 
+// A manifest edit and the error its load must give.
+struct BadManifest {
+  std::function<void(nlohmann::json&)> edit;
+  std::string error;
+};
+
+// Every field the Floor bundle reader takes, of the wrong kind or out of range: the load is
+// INVALID_ARGUMENT naming the field and the rule, nothing is loaded, and ListModels still lists
+// the bundle (domain empty when the domain itself is bad). Before manifest_fields.h several of
+// these threw nlohmann's type_error out of the reader ("domain": 1 ended vts-server) and others
+// wrapped silently (a width of 2^32 + 8 read as 8).
+TEST_F(BundleTest, EveryManifestFieldOfTheWrongKindIsRefusedNamingTheFieldAndTheRule) {
+  using Json = nlohmann::json;
+  const std::string path = (fs::path(dir_) / kManifestFile).string();
+  const std::string original = ReadAll(path);
+  const std::vector<BadManifest> cases = {
+      {[](Json& m) { m["domain"] = 1; }, "domain is 1; must be a string"},
+      {[](Json& m) { m["domain"] = nullptr; }, "domain is null; must be a string"},
+      {[](Json& m) { m["domain"] = {"floor"}; }, "domain is an array of 1; must be a string"},
+      {[](Json& m) { m.erase("domain"); }, "domain is missing; must be a string"},
+      {[](Json& m) { m["weights"] = "weights.bin"; },
+       "weights is \"weights.bin\"; must be an object"},
+      {[](Json& m) { m["weights"]["file"] = 7; }, "weights.file is 7; must be a string"},
+      {[](Json& m) { m["weights"]["file"] = "../v2/weights.bin"; },
+       "weights.file is \"../v2/weights.bin\"; must be the name of a file in the bundle folder"},
+      {[](Json& m) { m["weights"]["tensors"] = Json::array(); },
+       "weights.tensors is an array of 0; must be an object"},
+      {[](Json& m) { m["weights"]["tensors"]["g_log_sigma"] = "4"; },
+       "weights.tensors.g_log_sigma is \"4\"; must be an array of 0 to 8 integers in [0, "
+       "268435456]"},
+      {[](Json& m) { m["weights"]["tensors"]["g_log_sigma"] = {4.5}; },
+       "weights.tensors.g_log_sigma[0] is 4.5; must be an integer in [0, 268435456]"},
+      {[](Json& m) { m["weights"]["tensors"]["g_log_sigma"] = {-4}; },
+       "weights.tensors.g_log_sigma[0] is -4; must be an integer in [0, 268435456]"},
+      {[](Json& m) { m["architecture"] = "mlp"; }, "architecture is \"mlp\"; must be an object"},
+      {[](Json& m) { m.erase("architecture"); }, "architecture is missing; must be an object"},
+      {[](Json& m) { m["architecture"]["type"] = 3; }, "architecture.type is 3; must be a string"},
+      {[](Json& m) { m["architecture"]["z_obs"] = "4,8"; },
+       "architecture.z_obs is \"4,8\"; must be an array of 2 to 65 integers in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["z_obs"][1] = "8"; },
+       "architecture.z_obs[1] is \"8\"; must be an integer in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["z_obs"][1] = (uint64_t{1} << 32) + 8; },
+       "architecture.z_obs[1] is 4294967304; must be an integer in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["latent_dim"] = "64"; },
+       "architecture.latent_dim is \"64\"; must be an integer in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["noise_dim"] = 64.0; },
+       "architecture.noise_dim is 64.0; must be an integer in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["noise_dim"] = -(int64_t{1} << 40); },
+       "architecture.noise_dim is -1099511627776; must be an integer in [1, 65536]"},
+      {[](Json& m) { m["architecture"]["fold_floors"] = 1; },
+       "architecture.fold_floors is 1; must be true or false"},
+      {[](Json& m) { m["normalization"] = Json::array(); },
+       "normalization is an array of 0; must be an object"},
+      {[](Json& m) { m.erase("normalization"); }, "normalization is missing; must be an object"},
+      {[](Json& m) { m["normalization"]["obs_mean"][2] = "0.5"; },
+       "normalization.obs_mean[2] is \"0.5\"; must be a finite number"},
+      {[](Json& m) { m["normalization"]["obs_scale"] = Json::object(); },
+       "normalization.obs_scale is an object; must be an array of 4 finite numbers"},
+      {[](Json& m) { m["normalization"]["state_mean"][0] = 1e39; },
+       "normalization.state_mean[0] is 1e+39; must be a finite number"},
+      {[](Json& m) { m["name"] = 5; }, "name is 5; must be a string"},
+  };
+  for (const BadManifest& bad : cases) {
+    WriteAll(path, original);
+    EditManifest(bad.edit);
+    SCOPED_TRACE(ReadAll(path).substr(0, 300));
+    EXPECT_THAT(LoadModel(dir_, "floor"),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(bad.error)));
+    absl::StatusOr<std::vector<BundleInfo>> list = ListModels(root_.string());
+    ASSERT_THAT(list, IsOk());
+    ASSERT_EQ(list->size(), 1u);
+    EXPECT_EQ((*list)[0].name, "floor/v1");
+  }
+  // The read errors name the file too.
+  EditManifest([](Json& m) { m["domain"] = 1; });
+  EXPECT_THAT(ReadBundle(dir_), StatusIs(absl::StatusCode::kInvalidArgument,
+                                         HasSubstr(path + ": domain is 1; must be a string")));
+  EXPECT_EQ((*ListModels(root_.string()))[0].domain, "");
+  WriteAll(path, original);
+  EXPECT_THAT(LoadModel(dir_, "floor"), IsOk());
+}
+
+// A manifest nested without end is refused before anything copies or prints it (both recurse);
+// one that is not an object is not a manifest. Both are still listed.
+TEST_F(BundleTest, AManifestNestedTooDeepOrNotAnObjectIsRefused) {
+  const std::string path = (fs::path(dir_) / kManifestFile).string();
+  const int depth = 200000;
+  WriteAll(path, "{\"domain\": \"floor\", \"training\": " + std::string(depth, '[') +
+                     std::string(depth, ']') + "}");
+  EXPECT_THAT(LoadModel(dir_, "floor"), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                 HasSubstr("nests deeper than 32 levels")));
+  absl::StatusOr<std::vector<BundleInfo>> list = ListModels(root_.string());
+  ASSERT_THAT(list, IsOk());
+  ASSERT_EQ(list->size(), 1u);
+  EXPECT_TRUE((*list)[0].training.is_null());
+  WriteAll(path, "[1, 2]");
+  EXPECT_THAT(LoadModel(dir_, "floor"),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("is an array of 2, not a JSON object")));
+  EXPECT_EQ(ListModels(root_.string())->size(), 1u);
+}
+
+// The Light-Dark reader's own fields (its architecture and normalization), of the wrong kind.
+TEST(LightDarkManifestTest, EveryFieldOfTheWrongKindIsRefusedNamingTheFieldAndTheRule) {
+  using Json = nlohmann::json;
+  const Json arch = LightDarkArchitecture::Reference().ToJson();
+  ASSERT_THAT(LightDarkArchitecture::FromJson(arch), IsOk());
+  const std::vector<BadManifest> cases = {
+      {[](Json& a) { a["type"] = false; }, "architecture.type is false; must be a string"},
+      {[](Json& a) { a["image_size"] = "32"; },
+       "architecture.image_size is \"32\"; must be an integer in [1, 4096]"},
+      {[](Json& a) { a["latent_dim"] = 16.5; },
+       "architecture.latent_dim is 16.5; must be an integer in [1, 65536]"},
+      {[](Json& a) { a["pointwise"] = "yes"; },
+       "architecture.pointwise is \"yes\"; must be true or false"},
+      {[](Json& a) { a.erase("pointwise"); },
+       "architecture.pointwise is missing; must be true or false"},
+      {[](Json& a) { a["conv_strides"][0] = nullptr; },
+       "architecture.conv_strides[0] is null; must be an integer in [1, 65536]"},
+      {[](Json& a) { a["fc"] = Json::object(); },
+       "architecture.fc is an object; must be an array of 1 to 65 integers in [1, 65536]"},
+  };
+  for (const BadManifest& bad : cases) {
+    Json edited = arch;
+    bad.edit(edited);
+    EXPECT_THAT(LightDarkArchitecture::FromJson(edited),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(bad.error)))
+        << edited.dump();
+  }
+  const Json norm = LightDarkNormalization().ToJson();
+  ASSERT_THAT(LightDarkNormalization::FromJson(norm), IsOk());
+  Json bad_norm = norm;
+  bad_norm["pixel_std"][1] = "x";
+  EXPECT_THAT(LightDarkNormalization::FromJson(bad_norm),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("normalization.pixel_std[1] is \"x\"; must be a finite number")));
+  EXPECT_THAT(LightDarkNormalization::FromJson(Json(3)),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("normalization is 3; must be an object")));
+  // The model's own reading of the manifest (domain, name) before any tensor is looked at.
+  Json manifest = {{"domain", 1}, {"architecture", arch}, {"normalization", norm}};
+  EXPECT_THAT(LightDarkModel::FromBundle(Bundle{"ld", manifest, {}}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("domain is 1; must be a string")));
+  manifest["domain"] = "lightdark";
+  manifest["name"] = {{"first", "ld"}};
+  EXPECT_THAT(LightDarkModel::FromBundle(Bundle{"ld", manifest, {}}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("name is an object; must be a string")));
+}
+
 // Both learned models read their normalization constants through ReadNormalization; a bad array
 // is refused naming its key, and `out` keeps what it held.
 TEST(ReadNormalizationTest, ReadsExactlySizeNumbers) {
@@ -222,7 +378,8 @@ TEST(ReadNormalizationTest, ReadsExactlySizeNumbers) {
   float kept[2] = {7.0f, 7.0f};
   EXPECT_THAT(ReadNormalization(j, "short", 2, kept),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("normalization.short must be an array of 2 numbers")));
+                       HasSubstr("normalization.short is an array of 1; must be an array of 2 "
+                                 "finite numbers")));
   EXPECT_THAT(ReadNormalization(j, "flat", 2, kept),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("normalization.flat")));
   EXPECT_THAT(ReadNormalization(j, "missing", 2, kept),
@@ -231,7 +388,7 @@ TEST(ReadNormalizationTest, ReadsExactlySizeNumbers) {
   EXPECT_EQ(kept[1], 7.0f);
   EXPECT_THAT(ReadNormalization(j, "text", 2, kept),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("normalization.text is not numeric")));
+                       HasSubstr("normalization.text[1] is \"x\"; must be a finite number")));
 }
 
 }  // namespace
