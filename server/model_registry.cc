@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/agent/tuned_options.h"
@@ -91,7 +93,9 @@ std::vector<ModelSource> ListModelSources(const std::string& models_dir,
   return sources;
 }
 
-absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
+namespace {
+
+absl::StatusOr<ModelEntry> LoadAndWarmUnguarded(const ModelSource& source) {
   ModelEntry entry;
   entry.name = source.name;
   entry.domain_name = source.domain;
@@ -118,6 +122,22 @@ absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
         absl::StrCat("warm-up of model '", source.name, "' failed: ", plan.status().message()));
   }
   return entry;
+}
+
+}  // namespace
+
+// The bundle-reading boundary. Every reader of a manifest (ReadBundle, the models' FromBundle,
+// TunedAgentOptions) goes through core/models/manifest_fields.h and throws nothing; this catch is
+// the last line of defence against a check someone forgets: such a bundle fails its load like any
+// other (logged, listed with its error) instead of its exception ending the server, from the
+// reload thread or at start-up.
+absl::StatusOr<ModelEntry> LoadAndWarm(const ModelSource& source) {
+  try {
+    return LoadAndWarmUnguarded(source);
+  } catch (const nlohmann::json::exception& e) {
+    return absl::InternalError(
+        absl::StrCat("reading the bundle threw (a manifest check is missing): ", e.what()));
+  }
 }
 
 ModelRegistry::LoadReport ModelRegistry::Load(const std::vector<ModelSource>& sources,
