@@ -31,6 +31,8 @@ add_test(NAME service_bad_models_mount COMMAND ${VTS_HARNESS} bad_mount
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_model_hot_reload COMMAND ${VTS_HARNESS} hot_reload
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+add_test(NAME service_bad_manifest_types COMMAND ${VTS_HARNESS} bad_manifest
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
 add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
@@ -43,6 +45,7 @@ set_tests_properties(service_node_client PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests service_hostile_client_strings
                      service_tls_and_mtls service_auth_tokens service_redis_password
                      service_config_precedence service_bad_models_mount service_model_hot_reload
+                     service_bad_manifest_types
                      service_end_to_end_client service_loadgen_smoke
                      service_python_package service_node_client
                      PROPERTIES TIMEOUT ${vts_service_timeout}

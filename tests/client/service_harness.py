@@ -479,6 +479,105 @@ def scenario_hot_reload(args, workdir):
     print("SIGHUP: floor/v3 loaded without polling")
 
 
+def scenario_bad_manifest(args, workdir):
+    """Manifest fields of the wrong kind never end the server (issue 21: a copy of floor/v3 with
+    "domain": 1 aborted it with nlohmann's type_error, at start-up and at a --model_poll_s
+    reload). A bad bundle present at start-up, then three more copied in while it polls: each is
+    listed by ListModels with an error naming the field and the rule and logged as model_failed,
+    none takes sessions or becomes floor/latest, and floor/v1 goes on serving throughout."""
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    models = os.path.join(workdir, "models")
+    shutil.copytree(os.path.join(args.models, "floor", "v1"), os.path.join(models, "floor", "v1"))
+
+    def add_bad(version, edit):
+        """A copy of the shipped floor/v3 with its manifest edited, copied in under a dot name
+        and renamed (as an operator would)."""
+        staging = os.path.join(models, "floor", "." + version)
+        shutil.copytree(os.path.join(args.models, "floor", "v3"), staging)
+        path = os.path.join(staging, "manifest.json")
+        manifest = json.load(open(path))
+        edit(manifest)
+        with open(path, "w") as f:
+            json.dump(manifest, f)
+        os.rename(staging, os.path.join(models, "floor", version))
+
+    def listed(stub):
+        return {m.name: m for m in stub.ListModels(planner_pb2.ListModelsRequest(), timeout=10).models}
+
+    observation = planner_pb2.Observation(
+        vector=planner_pb2.FloatVector(values=[0.7, 0.25, 0.7, 0.25]))
+
+    def decide(stub, model):
+        session = stub.Reset(planner_pb2.ResetRequest(model=model, seed=2), timeout=30)
+        stub.ObserveAndPlan(planner_pb2.ObserveAndPlanRequest(session_id=session.session_id,
+                                                              observation=observation), timeout=30)
+        stub.CloseSession(planner_pb2.CloseSessionRequest(session_id=session.session_id),
+                          timeout=30)
+        return session.model
+
+    def check_failed(now, name, fragment):
+        if name not in now or fragment not in now[name].error:
+            fail(f"ListModels should list {name} with an error containing {fragment!r}: "
+                 f"{now.get(name)}")
+        try:
+            stub.Reset(planner_pb2.ResetRequest(model=name, seed=1), timeout=30)
+            fail(f"a session was created on the broken {name}")
+        except grpc.RpcError as e:
+            if e.code() != grpc.StatusCode.INVALID_ARGUMENT or fragment not in e.details():
+                fail(f"Reset on {name}: expected INVALID_ARGUMENT with {fragment!r}, got "
+                     f"{e.code()} {e.details()}")
+
+    bad = {"v2": (lambda m: m.update(domain=1), "domain is 1; must be a string")}
+    add_bad("v2", bad["v2"][0])
+    server = Server(args, workdir, "--models", models, "--model_poll_s", "0.2",
+                    "--log_requests=false")
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    now = listed(stub)
+    check_failed(now, "floor/v2", bad["v2"][1])
+    if now["floor/v1"].error or now["floor/latest"].alias_of != "floor/v1":
+        fail(f"floor/v1 should be served and be floor/latest: {now}")
+    if decide(stub, "floor/latest") != "floor/v1":
+        fail("floor/latest should give floor/v1")
+
+    bad.update({
+        "v3": (lambda m: m.update(domain=1), "domain is 1; must be a string"),
+        "v4": (lambda m: m["architecture"].update(latent_dim="64"),
+               'architecture.latent_dim is "64"; must be an integer in [1, 65536]'),
+        "v5": (lambda m: m["agent_defaults"]["filter"].update(mirrored_start="yes"),
+               'agent_defaults.filter.mirrored_start is "yes"; must be true or false'),
+    })
+    for version in ["v3", "v4", "v5"]:
+        add_bad(version, bad[version][0])
+    give_up = time.monotonic() + 60 * TIMEOUT_SCALE
+    while not all(f"floor/{v}" in listed(stub) for v in bad):
+        if server.proc.poll() is not None:
+            server.dump()
+            fail(f"vts-server exited ({server.proc.returncode}) on the hot reload of bad manifests")
+        if time.monotonic() > give_up:
+            fail(f"the reload never listed the bad versions: {sorted(listed(stub))}")
+        time.sleep(0.05)
+    time.sleep(1)  # a few more polls: the failures are not retried, nothing changes
+    if server.proc.poll() is not None:
+        server.dump()
+        fail(f"vts-server exited ({server.proc.returncode}) after the reload of bad manifests")
+    now = listed(stub)
+    for version, (_, fragment) in bad.items():
+        check_failed(now, f"floor/{version}", fragment)
+    if now["floor/latest"].alias_of != "floor/v1":
+        fail(f"a broken version became floor/latest: {now['floor/latest']}")
+    for model in ["floor/v1", "floor/latest", "floor/oracle"]:
+        if decide(stub, model) not in ("floor/v1", "floor/oracle"):
+            fail(f"{model} was not served after the reload")
+    records = log_records(server.stop())
+    for version in bad:
+        if not any(r["level"] == "error" and r.get("event") == "model_failed" and
+                   r.get("model") == f"floor/{version}" for r in records):
+            fail(f"no model_failed error line for floor/{version}")
+    print(f"bad manifests at start-up and at a hot reload: {len(bad)} listed with their errors, "
+          "floor/v1 served throughout, clean exit")
+
+
 def http_exchange(port, request_bytes, host="127.0.0.2"):
     """Sends raw bytes to the metrics port; returns the status code (None: no answer)."""
     reply = b""
@@ -807,7 +906,8 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
                                              "metrics_port", "hostile", "config", "tls", "auth",
-                                             "bad_mount", "hot_reload", "redis_password"])
+                                             "bad_mount", "hot_reload", "redis_password",
+                                             "bad_manifest"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
                  "npm_cache"]:
