@@ -6,7 +6,8 @@
 #   vts_eval      the evaluation harness (episodes, reports, pictures), for vts-eval and vts-client
 #   vts_quick_eval  seeded Floor episodes on any model (torch-free), for vts-train
 #   vts_training  LibTorch networks, data and trainers (only when VTS_WITH_TORCH found LibTorch)
-#   vts_command_line  how every binary parses its flags (util/command_line.h)
+#   vts_command_line  how every binary parses its flags (util/command_line.h) and checks the
+#                     ranges of its numeric flags (util/flag_ranges.h)
 add_library(vts_core
   util/percentile.cc
   util/progress_bar.cc
@@ -77,10 +78,10 @@ target_link_libraries(vts_eval
 add_library(vts_quick_eval training/quick_eval.cc)
 target_link_libraries(vts_quick_eval PUBLIC vts_models vts_eval Threads::Threads PRIVATE vts_warnings)
 
-add_library(vts_command_line util/command_line.cc)
+add_library(vts_command_line util/command_line.cc util/flag_ranges.cc)
 target_include_directories(vts_command_line PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vts_command_line
-  PUBLIC absl::flags absl::status absl::strings
+  PUBLIC absl::flags absl::status absl::strings absl::span
   PRIVATE absl::flags_config absl::flags_parse absl::flags_usage vts_warnings)
 
 if(Torch_FOUND)

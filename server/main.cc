@@ -22,7 +22,9 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "core/planner/planner_options.h"
 #include "core/util/command_line.h"
+#include "core/util/flag_ranges.h"
 #include "core/util/read_file.h"
 #include "server/auth.h"
 #include "server/grpc_server.h"
@@ -91,6 +93,27 @@ ABSL_FLAG(std::string, session_key_prefix, "vts:",
 ABSL_FLAG(std::string, port_file, "", "write the bound gRPC port here once listening (tests)");
 
 namespace {
+
+// The range of every numeric flag, checked first thing (core/util/flag_ranges.h): a value outside
+// refuses to start, naming the flag and its range. The bounds are what the code can take
+// (--max_message_mb << 20 must fit gRPC's int; a timeout in seconds becomes int64 milliseconds)
+// and generous beyond any sensible setting; the rules between flags follow in Run().
+const std::vector<vts::FlagRange>& FlagRanges() {
+  static const auto* ranges = new std::vector<vts::FlagRange>{
+      {FLAGS_model_poll_s, 0.0, 86400.0, "s; 0: on SIGHUP only"},
+      {FLAGS_max_sessions, 1, 1'000'000},
+      {FLAGS_max_sessions_per_tenant, 0, 1'000'000, "0: none"},
+      {FLAGS_idle_timeout_s, 1.0, 604800.0, "s"},
+      {FLAGS_workers, 1, 256},
+      {FLAGS_search_threads, 1, vts::planner::PlannerOptions::kMaxThreads},
+      {FLAGS_queue_capacity, 1, 1'000'000},
+      {FLAGS_lame_duck_s, 0.0, 3600.0, "s"},
+      {FLAGS_drain_timeout_s, 0.0, 3600.0, "s"},
+      {FLAGS_drain_sessions_s, 0.0, 86400.0, "s"},
+      {FLAGS_max_message_mb, 1, 1024, "MiB"},
+  };
+  return *ranges;
+}
 
 std::string HostOf(const std::string& address) {
   const size_t colon = address.rfind(':');
@@ -171,6 +194,7 @@ void WaitForSessionsToEnd(vts::server::PlanningService& service, const sigset_t&
 absl::Status Run() {
   const sigset_t stop_signals = StopSignals();
   using namespace vts::server;
+  if (absl::Status st = vts::CheckFlagRanges(FlagRanges()); !st.ok()) return st;
 
   ServiceOptions options;
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
@@ -189,30 +213,15 @@ absl::Status Run() {
     Log("auth", absl::StrCat(tokens->size(), " tokens; every RPC but health needs one"));
   }
   options.require_models = absl::GetFlag(FLAGS_require_models);
-  if (options.max_sessions_per_tenant < 0 ||
-      (options.max_sessions_per_tenant > 0 && options.tokens == nullptr)) {
+  if (options.max_sessions_per_tenant > 0 && options.tokens == nullptr) {
     return absl::InvalidArgumentError(
-        "--max_sessions_per_tenant must be >= 0 and needs --auth_tokens_file (tenants come from "
-        "its tokens)");
+        "--max_sessions_per_tenant needs --auth_tokens_file (tenants come from its tokens)");
   }
   const std::string models_dir = absl::GetFlag(FLAGS_models);
   absl::StatusOr<vts::models::RepositoryPolicy> policy = vts::models::RepositoryPolicy::Parse(
       absl::GetFlag(FLAGS_model_policy), absl::GetFlag(FLAGS_model_versions),
       absl::GetFlag(FLAGS_model_allow));
   if (!policy.ok()) return policy.status();
-  if (absl::GetFlag(FLAGS_model_poll_s) < 0) {
-    return absl::InvalidArgumentError("--model_poll_s must be >= 0 (0: reload on SIGHUP only)");
-  }
-  if (options.max_sessions < 1 || options.workers < 1 || options.queue_capacity < 1) {
-    return absl::InvalidArgumentError(
-        "--max_sessions, --workers and --queue_capacity must be >= 1");
-  }
-  if (options.search_threads < 1 ||
-      options.search_threads > vts::planner::PlannerOptions::kMaxThreads) {
-    return absl::InvalidArgumentError(absl::StrCat("--search_threads is ", options.search_threads,
-                                                   "; must be in [1, ",
-                                                   vts::planner::PlannerOptions::kMaxThreads, "]"));
-  }
   StoreFactory make_store;
   std::string store_origin;
   absl::StatusOr<std::string> store_spec = SessionStoreSpec(&store_origin);
