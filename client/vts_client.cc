@@ -22,7 +22,9 @@
 #include "core/domain/domain_factory.h"
 #include "core/eval/render.h"
 #include "core/eval/report.h"
+#include "core/planner/planner_options.h"
 #include "core/util/command_line.h"
+#include "core/util/flag_ranges.h"
 #include "core/util/percentile.h"
 #include "core/util/status_macros.h"
 
@@ -53,8 +55,23 @@ ABSL_FLAG(int, render_episodes, 1, "episodes to render with --render");
 
 namespace {
 
+// The range of every numeric flag (core/util/flag_ranges.h), checked before anything is sent.
+const std::vector<vts::FlagRange>& FlagRanges() {
+  static const auto* ranges = new std::vector<vts::FlagRange>{
+      {FLAGS_max_retries, 0, 100},
+      {FLAGS_episodes, 1, 1'000'000},
+      {FLAGS_concurrency, 1, 1024},
+      {FLAGS_queries, 1, vts::planner::PlannerOptions::kMaxQueries},
+      {FLAGS_time_budget_ms, 0.0, 600000.0, "ms; 0: queries only"},
+      {FLAGS_deadline_ms, 0.0, 600000.0, "ms; 0: none"},
+      {FLAGS_render_episodes, 1, 1000},
+  };
+  return *ranges;
+}
+
 absl::Status Run() {
   using namespace vts;
+  VTS_RETURN_IF_ERROR(CheckFlagRanges(FlagRanges()));
   std::string domain_name = absl::GetFlag(FLAGS_domain);
   client::RemoteOptions remote;
   remote.model = absl::GetFlag(FLAGS_model);

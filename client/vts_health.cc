@@ -12,6 +12,7 @@
 #include "absl/flags/flag.h"
 #include "client/channel_credentials.h"
 #include "core/util/command_line.h"
+#include "core/util/flag_ranges.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "server address");
@@ -21,6 +22,13 @@ ABSL_FLAG(double, wait_s, 0, "poll until SERVING for up to this long");
 
 int main(int argc, char** argv) {
   vts::ParseCommandLine(argc, argv, "Checks a gRPC server's grpc.health.v1 status.");
+  // The range of every numeric flag (core/util/flag_ranges.h).
+  const vts::FlagRange ranges[] = {{FLAGS_timeout_s, 0.001, 3600.0, "s"},
+                                   {FLAGS_wait_s, 0.0, 3600.0, "s"}};
+  if (absl::Status st = vts::CheckFlagRanges(ranges); !st.ok()) {
+    std::fprintf(stderr, "vts-health: %s\n", st.ToString().c_str());
+    return 1;
+  }
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
       vts::client::ChannelCredentialsFromFlags();
   if (!credentials.ok()) {

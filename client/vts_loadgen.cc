@@ -34,7 +34,9 @@
 #include "core/domain/domain_factory.h"
 #include "core/eval/environment.h"
 #include "core/eval/report.h"
+#include "core/planner/planner_options.h"
 #include "core/util/command_line.h"
+#include "core/util/flag_ranges.h"
 #include "core/util/percentile.h"
 #include "vts/v1/planner.grpc.pb.h"
 #include "wire/proto_convert.h"
@@ -194,10 +196,25 @@ std::string HistogramPath(const std::string& json_path) {
   return (has_extension ? json_path.substr(0, dot) : json_path) + ".png";
 }
 
+// The range of every numeric flag (core/util/flag_ranges.h), checked before anything is sent.
+const std::vector<vts::FlagRange>& FlagRanges() {
+  static const auto* ranges = new std::vector<vts::FlagRange>{
+      {FLAGS_concurrency, 1, 1024},
+      {FLAGS_request_rate, 0.0, 100000.0, "per s; 0: closed loop"},
+      {FLAGS_warmup_s, 0.0, 86400.0, "s"},
+      {FLAGS_measure_s, 0.001, 86400.0, "s"},
+      {FLAGS_max_requests, 1, 1'000'000'000},
+      {FLAGS_queries, 1, vts::planner::PlannerOptions::kMaxQueries},
+      {FLAGS_deadline_ms, 1.0, 600000.0, "ms"},
+      {FLAGS_max_error_rate, 0.0, 1.0},
+  };
+  return *ranges;
+}
+
 absl::Status Run() {
-  const int concurrency = std::max(1, absl::GetFlag(FLAGS_concurrency));
+  if (absl::Status st = vts::CheckFlagRanges(FlagRanges()); !st.ok()) return st;
+  const int concurrency = absl::GetFlag(FLAGS_concurrency);
   const double rate = absl::GetFlag(FLAGS_request_rate);
-  if (rate < 0) return absl::InvalidArgumentError("--request_rate must be >= 0");
   const auto seconds = [](double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   };

@@ -50,5 +50,6 @@ add_test(NAME command_line_help_lists_own_flags
 # Every numeric flag has a range (util/flag_ranges.h): out of it, the binary refuses to start.
 add_test(NAME command_line_flags_out_of_range_refused
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/util/flag_ranges_test.py
-                 --server_bin $<TARGET_FILE:vts-server> --health_bin $<TARGET_FILE:vts-health>
+                 --server_bin $<TARGET_FILE:vts-server> --client_bin $<TARGET_FILE:vts-client>
+                 --loadgen_bin $<TARGET_FILE:vts-loadgen> --health_bin $<TARGET_FILE:vts-health>
                  --workdir ${CMAKE_BINARY_DIR}/tests/flag_ranges_runs)

@@ -3,7 +3,7 @@
 refuses to start, exit code 1, naming the flag, the value and the range, and vts-server never
 listens. Values at the bounds are taken: the server starts with them and exits 0 on SIGTERM.
 
-Arguments: --server_bin B --health_bin H --workdir D"""
+Arguments: --server_bin B --client_bin C --loadgen_bin L --health_bin H --workdir D"""
 import argparse
 import os
 import signal
@@ -46,7 +46,7 @@ def run(cmd, timeout=30):
 
 def main():
     parser = argparse.ArgumentParser()
-    for flag in ["server_bin", "health_bin", "workdir"]:
+    for flag in ["server_bin", "client_bin", "loadgen_bin", "health_bin", "workdir"]:
         parser.add_argument("--" + flag, required=True)
     args = parser.parse_args()
     os.makedirs(args.workdir, exist_ok=True)
@@ -65,6 +65,13 @@ def main():
         port_file = os.path.join(workdir, f"port.{i}")
         expect_refusal([args.server_bin, "--listen", "127.0.0.1:0", "--port_file", port_file,
                         "--models", os.path.join(workdir, "none"), *flags], message, port_file)
+    for cmd, message in [
+            ([args.client_bin, "--queries", "0"], "--queries is 0; must be in [1, 100000]"),
+            ([args.client_bin, "--deadline_ms", "-1"], "--deadline_ms is -1; must be in [0, 600000]"),
+            ([args.loadgen_bin, "--concurrency", "0"], "--concurrency is 0; must be in [1, 1024]"),
+            ([args.loadgen_bin, "--max_error_rate", "2"], "--max_error_rate is 2; must be in [0, 1]"),
+            ([args.health_bin, "--timeout_s", "-1"], "--timeout_s is -1; must be in [0.001, 3600]")]:
+        expect_refusal(cmd, message)
 
     # The bounds themselves are in range: the server starts, listens and drains.
     port_file = os.path.join(workdir, "port.bounds")
@@ -98,8 +105,8 @@ def main():
         print("FAIL:", f)
     if failures:
         sys.exit(1)
-    print(f"ok: {len(SERVER_REFUSALS)} server flags out of range refused; the server starts at "
-          "the bounds")
+    print(f"ok: {len(SERVER_REFUSALS)} server flags and 5 client flags out of range refused; "
+          "the server starts at the bounds")
 
 
 if __name__ == "__main__":
