@@ -278,6 +278,7 @@ TEST_F(BundleTest, EveryManifestFieldOfTheWrongKindIsRefusedNamingTheFieldAndThe
       {[](Json& m) { m["normalization"]["state_mean"][0] = 1e39; },
        "normalization.state_mean[0] is 1e+39; must be a finite number"},
       {[](Json& m) { m["name"] = 5; }, "name is 5; must be a string"},
+      {[](Json& m) { m["world"] = 3; }, "manifest.json's \"world\" must be a file name"},
   };
   for (const BadManifest& bad : cases) {
     WriteAll(path, original);
