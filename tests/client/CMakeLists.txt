@@ -37,7 +37,9 @@ add_test(NAME service_loadgen_smoke COMMAND ${VTS_HARNESS} loadgen
          --loadgen_bin $<TARGET_FILE:vts-loadgen>)
 add_test(NAME service_python_package COMMAND ${VTS_HARNESS} python
          --world_bin $<TARGET_FILE:vts-world> --python_package ${PROJECT_SOURCE_DIR}/client/python
-         --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+         --proto_dir ${PROJECT_SOURCE_DIR}/proto
+         --world_golden_bin $<TARGET_FILE:client_world_golden>
+         --world_files ${CMAKE_CURRENT_SOURCE_DIR}/worlds)
 add_test(NAME service_node_client COMMAND ${VTS_HARNESS} node
          --world_bin $<TARGET_FILE:vts-world> --node_package ${PROJECT_SOURCE_DIR}/client/node
          --proto_dir ${PROJECT_SOURCE_DIR}/proto --npm_cache ${CMAKE_BINARY_DIR}/tests/npm_cache)
@@ -50,6 +52,24 @@ set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests ser
                      service_python_package service_node_client
                      PROPERTIES TIMEOUT ${vts_service_timeout}
                      ENVIRONMENT VTS_TIMEOUT_SCALE=${VTS_TEST_TIMEOUT_SCALE})
+
+# vts_client.World (client/python) against the C++ World domain: world_golden writes the C++
+# answers (moves, sensor readings and parse refusals, every noise draw given) for the test worlds
+# of tests/testing/test_worlds.h and those in worlds/; python_world_test.py runs the package's
+# World tests on them with Debian's Python (no venv, stubs generated into the build tree).
+add_executable(client_world_golden world_golden.cc)
+target_link_libraries(client_world_golden PRIVATE vts_core vts_models vts_warnings absl::strings
+  nlohmann_json::nlohmann_json)
+target_include_directories(client_world_golden PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(client_world_golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME client_python_world_golden
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_world_test.py
+                 --golden_bin $<TARGET_FILE:client_world_golden>
+                 --worlds ${CMAKE_CURRENT_SOURCE_DIR}/worlds
+                 --python_package ${PROJECT_SOURCE_DIR}/client/python
+                 --proto_dir ${PROJECT_SOURCE_DIR}/proto
+                 --workdir ${CMAKE_BINARY_DIR}/tests/python_world)
+set_tests_properties(client_python_world_golden PROPERTIES TIMEOUT ${vts_service_timeout})
 
 # The replica fleet: fleet_harness.py starts redis-server, three vts-server replicas with their
 # sessions in it and HAProxy in front, on free loopback ports, and runs vts-client through the

@@ -205,7 +205,8 @@ def scenario_python(args, workdir):
     tests = os.path.join(workdir, "tests_only")
     shutil.copytree(os.path.join(package, "tests"), os.path.join(tests, "tests"))
     os.environ.update(VTS_SERVER_BIN=args.server_bin, VTS_WORLD_BIN=args.world_bin,
-                      VTS_MODELS=args.models)
+                      VTS_MODELS=args.models, VTS_WORLD_GOLDEN_BIN=args.world_golden_bin,
+                      VTS_WORLD_FILES=args.world_files)
     run([python, "-c", "import vts_client, sys; assert '/venv/' in vts_client.__file__, "
          "vts_client.__file__"])
     run([python, "-m", "unittest", "discover", "-s", os.path.join(tests, "tests"), "-t", tests],
@@ -910,7 +911,7 @@ def main():
                                              "bad_manifest"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
-                 "npm_cache"]:
+                 "npm_cache", "world_golden_bin", "world_files"]:
         parser.add_argument("--" + flag, default="")
     args = parser.parse_args()
     run_scenario(args, globals()["scenario_" + args.scenario])
