@@ -58,7 +58,7 @@ set_tests_properties(service_sigterm_drain service_metrics_port_bad_requests ser
 # of tests/testing/test_worlds.h and those in worlds/; python_world_test.py runs the package's
 # World tests on them with Debian's Python (no venv, stubs generated into the build tree).
 add_executable(client_world_golden world_golden.cc)
-target_link_libraries(client_world_golden PRIVATE vts_core vts_models vts_warnings absl::strings
+target_link_libraries(client_world_golden PRIVATE vts_core vts_warnings absl::strings
   nlohmann_json::nlohmann_json)
 target_include_directories(client_world_golden PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(client_world_golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

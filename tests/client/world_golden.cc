@@ -46,7 +46,7 @@
 #include "core/domain/world.h"
 #include "core/domain/world_geometry.h"
 #include "core/domain/world_spec.h"
-#include "core/models/world_bundle.h"
+#include "core/util/digest.h"
 #include "core/util/rng.h"
 #include "tests/testing/test_worlds.h"
 
@@ -74,6 +74,16 @@ std::string Base64(const uint8_t* data, size_t size) {
 }
 
 Json State(const Eigen::Vector2f& s) { return Json::array({s[0], s[1]}); }
+
+// The digest a world bundle records and GetWorld sends (WorldDigest: FNV-1a 64 over the file's
+// text, then the map's bytes, as 16 hex digits), from core/util/digest.h's Fnv1a64.
+std::string Digest(const WorldSpec& w) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx",
+                static_cast<unsigned long long>(vts::Fnv1a64(
+                    w.source + std::string(w.image.map_png.begin(), w.image.map_png.end()))));
+  return hex;
+}
 
 // The world's edge coordinates along one axis, each with small and step-sized offsets.
 std::vector<double> EdgeCoordinates(const WorldSpec& w, bool x_axis, double step) {
@@ -166,7 +176,7 @@ int Cases(const std::string& world_path, const std::string& out_path) {
 
   Json header = {{"k", "world"}, {"name", w.name}, {"actions", w.actions},
                  {"max_steps", w.max_steps}, {"motion_noise", w.motion_noise},
-                 {"digest", vts::models::WorldDigest(w)}};
+                 {"digest", Digest(w)}};
   if (w.sensor == vts::domain::SensorType::kRange) {
     header["angles"] = w.range.angles;
   } else {
