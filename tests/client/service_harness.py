@@ -222,6 +222,11 @@ def scenario_python(args, workdir):
                "--require_goal"], timeout=300)
     if "reached the goal" not in out:
         fail("the Light-Dark example did not report an outcome")
+    if args.world_files:  # own_world.py on a world file, no server (no world model served yet)
+        out = run([python, os.path.join(examples, "own_world.py"), "--world",
+                   os.path.join(args.world_files, "edges.json"), "--random", "--episodes", "2"])
+        if out.count("episode ") != 2:
+            fail("own_world.py did not report two episodes")
     server.stop()
 
 

@@ -2,14 +2,20 @@
 episodes (reset, step, max_steps, the end), the draws it makes when none are given, the sensor's
 rounding rule, and the proto observation it builds. The rules themselves are checked against the
 C++ domain in test_world_golden.py."""
+import concurrent.futures
+import contextlib
+import importlib.util
+import io
 import json
 import os
 import tempfile
 import unittest
 
+import grpc
 import numpy as np
+from vts.v1 import planner_pb2, planner_pb2_grpc
 
-from vts_client import World, WorldError, encode_png
+from vts_client import PlannerClient, World, WorldError, encode_png
 from vts_client.world import ImageNoise, world_digest
 
 TWO_ROOMS = {
@@ -201,6 +207,61 @@ class ImageSensor(unittest.TestCase):
         self.assertEqual(result.reward, -1 - 10)
         o = self.world.observation(self.world.sense(), encoding="raw")
         self.assertEqual((o.image.height, o.image.width, len(o.image.data)), (8, 8, 192))
+
+
+EXAMPLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples",
+                       "own_world.py")
+
+
+@unittest.skipUnless(hasattr(planner_pb2, "GetWorldRequest"), "planner.proto has no GetWorld yet")
+class GetWorldExample(unittest.TestCase):
+    """examples/own_world.py's RPC part against a stand-in server that answers GetWorld and
+    ListModels as proto/vts/v1/planner.proto says (the real one is tested by the service
+    tests)."""
+
+    def setUp(self):
+        if not os.path.exists(EXAMPLE):
+            self.skipTest(f"{EXAMPLE} is not beside the tests")
+        spec = importlib.util.spec_from_file_location("own_world", EXAMPLE)
+        self.example = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(self.example)
+        text, png = json.dumps(PAINTED), map_png()
+        digest = world_digest(text.encode(), png)
+        self.digest = digest
+
+        class Servicer(planner_pb2_grpc.PlannerServiceServicer):
+            def GetWorld(self, request, context):
+                if request.model != "painted/v1":
+                    context.abort(grpc.StatusCode.INVALID_ARGUMENT, "no such model")
+                return planner_pb2.GetWorldResponse(model="painted/v1", world_json=text,
+                                                    map_name="map.png", map_png=png,
+                                                    digest=digest)
+
+            def ListModels(self, request, context):
+                return planner_pb2.ListModelsResponse(models=[planner_pb2.ModelInfo(
+                    name="painted/v1", num_actions=8, image_height=8, image_width=8,
+                    image_channels=3, world_digest=digest)])
+
+        self.server = grpc.server(concurrent.futures.ThreadPoolExecutor(max_workers=2))
+        planner_pb2_grpc.add_PlannerServiceServicer_to_server(Servicer(), self.server)
+        port = self.server.add_insecure_port("127.0.0.1:0")
+        self.server.start()
+        self.addCleanup(self.server.stop, None)
+        self.client = PlannerClient(f"127.0.0.1:{port}")
+        self.addCleanup(self.client.close)
+
+    def test_fetches_and_checks_the_served_world(self):
+        world = self.example.fetch_world(self.client, "painted/v1")
+        self.assertEqual((world.name, world.spec.digest()), ("painted", self.digest))
+        self.assertEqual(tuple(world.spec.image.map_rgb[0, 0]), (255, 0, 0))
+        with contextlib.redirect_stdout(io.StringIO()) as out:
+            self.example.check_model(self.client, "painted/v1", world)
+        self.assertIn("world 'painted'", out.getvalue())
+        other = World.from_text(json.dumps(dict(PAINTED, step_reward=-2)), map_png(), "map.png")
+        with self.assertRaisesRegex(SystemExit, "plans in world"):
+            self.example.check_model(self.client, "painted/v1", other)
+        with self.assertRaises(grpc.RpcError):
+            self.example.fetch_world(self.client, "nope/v1")
 
 
 if __name__ == "__main__":
