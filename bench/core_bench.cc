@@ -5,6 +5,8 @@
 
 #include "core/belief/particle_filter.h"
 #include "core/domain/floor_positioning.h"
+#include "core/domain/world.h"
+#include "core/domain/world_spec.h"
 #include "core/models/floor_oracle_model.h"
 #include "core/planner/pft_dpw.h"
 
@@ -64,6 +66,42 @@ void BM_FilterUpdate(benchmark::State& state) {
 }
 // Arg 1: a resampling step (with 30 oracle proposals); arg 0: move and reweight only.
 BENCHMARK(BM_FilterUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Transition of 100 particles by one action, per particle: Floor's closed-form walls beside a
+// world file's (worlds/two_rooms.json: two walls, motion noise, the solid's union test).
+void TransitionPerParticle(benchmark::State& state, const domain::Domain& domain) {
+  Rng rng(4);
+  StateMatrix in, out;
+  domain.SampleInitialStates(rng, 100, in);
+  domain::TransitionOutcome outcome;
+  int action = 0;
+  for (auto _ : state) {
+    domain.Transition(in, action, rng, out, outcome);
+    benchmark::DoNotOptimize(out.data());
+    action = (action + 1) % domain.spec().num_actions;
+  }
+  state.SetItemsProcessed(state.iterations() * 100);
+}
+
+void BM_TransitionFloor(benchmark::State& state) {
+  TransitionPerParticle(state, domain::FloorPositioning());
+}
+BENCHMARK(BM_TransitionFloor);
+
+void BM_TransitionWorldTwoRooms(benchmark::State& state) {
+  absl::StatusOr<domain::WorldSpec> spec = domain::LoadWorldFile(VTS_SOURCE_DIR "/worlds/two_rooms.json");
+  if (!spec.ok()) {
+    state.SkipWithError(std::string(spec.status().message()).c_str());
+    return;
+  }
+  auto world = domain::World::Create(std::make_shared<const domain::WorldSpec>(*std::move(spec)));
+  if (!world.ok()) {
+    state.SkipWithError(std::string(world.status().message()).c_str());
+    return;
+  }
+  TransitionPerParticle(state, **world);
+}
+BENCHMARK(BM_TransitionWorldTwoRooms);
 
 void BM_OracleDensity100(benchmark::State& state) {
   Fixture f;

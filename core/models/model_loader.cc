@@ -1,7 +1,10 @@
 #include "core/models/model_loader.h"
 
+#include <filesystem>
+
 #include "absl/strings/str_cat.h"
 #include "core/models/lightdark_model.h"
+#include "core/models/manifest_fields.h"
 #include "core/models/mlp_floor_model.h"
 #include "core/models/oracle_factory.h"
 #include "core/models/world_analytic_model.h"
@@ -45,9 +48,12 @@ absl::StatusOr<std::string> BundleDomain(const std::string& path) {
 
 absl::StatusOr<LoadedModel> LoadAnalyticWorldModel(const std::string& bundle_path,
                                                    const std::string& name) {
-  VTS_ASSIGN_OR_RETURN(const Bundle bundle, ReadBundle(bundle_path));
+  // The manifest and the world alone: the analytic model needs no weights, so a world keeps its
+  // baseline while a broken learned version of it fails on its own.
+  VTS_ASSIGN_OR_RETURN(const nlohmann::json manifest,
+                       ParseManifest((std::filesystem::path(bundle_path) / kManifestFile).string()));
   LoadedModel loaded;
-  VTS_ASSIGN_OR_RETURN(loaded.world, ReadBundleWorld(bundle.path, bundle.manifest));
+  VTS_ASSIGN_OR_RETURN(loaded.world, ReadBundleWorld(bundle_path, manifest));
   if (loaded.world == nullptr) {
     return absl::InvalidArgumentError(
         absl::StrCat("model bundle ", bundle_path, " carries no world file"));

@@ -34,7 +34,8 @@ absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
                                       const std::string& domain = "floor");
 
 // The analytic model (world_analytic_model.h) of the world that the bundle in `bundle_path`
-// carries, named `name` ("<world>/analytic"); INVALID_ARGUMENT for a bundle without a world.
+// carries, named `name` ("<world>/analytic"), read from its manifest and world files only (the
+// weights may be broken); INVALID_ARGUMENT for a bundle without a world.
 absl::StatusOr<LoadedModel> LoadAnalyticWorldModel(const std::string& bundle_path,
                                                    const std::string& name);
 

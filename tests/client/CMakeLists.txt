@@ -25,6 +25,14 @@ add_test(NAME service_auth_tokens COMMAND ${VTS_HARNESS} auth
 add_test(NAME service_end_to_end_client COMMAND ${VTS_HARNESS} client
          --client_bin $<TARGET_FILE:vts-client> --eval_bin $<TARGET_FILE:vts-eval>)
 add_test(NAME service_redis_password COMMAND ${VTS_HARNESS} redis_password)
+if(TARGET vts-train)
+  # A world file trained in seconds, served and driven end to end (docs/worlds.md).
+  add_test(NAME service_own_world COMMAND ${VTS_HARNESS} world
+           --train_bin $<TARGET_FILE:vts-train> --client_bin $<TARGET_FILE:vts-client>
+           --eval_bin $<TARGET_FILE:vts-eval> --world_dir ${PROJECT_SOURCE_DIR}/worlds
+           --python_package ${PROJECT_SOURCE_DIR}/client/python
+           --proto_dir ${PROJECT_SOURCE_DIR}/proto)
+endif()
 add_test(NAME service_config_precedence COMMAND ${VTS_HARNESS} config
          --proto_dir ${PROJECT_SOURCE_DIR}/proto)
 add_test(NAME service_bad_models_mount COMMAND ${VTS_HARNESS} bad_mount

@@ -122,6 +122,95 @@ def scenario_client(args, workdir):
     server.stop()
 
 
+def scenario_world(args, workdir):
+    """Issue 20's end to end: a world file trained in seconds, served with its analytic model,
+    driven by vts-client (the same actions as vts-eval in process, for the learned and the
+    analytic model), GetWorld and its refusals, task overrides on a world, and the Python
+    World driving the served model (examples/own_world.py)."""
+    import copy
+    import grpc
+    planner_pb2, planner_pb2_grpc = planner_stubs(args, workdir)
+    world_file = os.path.join(args.world_dir, "two_rooms.json")
+    served = copy.copy(args)
+    served.models = os.path.join(workdir, "models")
+    bundle = os.path.join(served.models, "two_rooms", "v1")
+    run([args.train_bin, "--world", world_file, "--out", bundle, "--steps", "40",
+         "--checkpoint_every", "0", "--progress=false"], timeout=900)
+    manifest = json.load(open(os.path.join(bundle, "manifest.json")))
+    server = Server(served, workdir, "--log_requests=false")
+    stub = planner_pb2_grpc.PlannerServiceStub(grpc.insecure_channel(server.address))
+    models = {m.name: m for m in stub.ListModels(planner_pb2.ListModelsRequest(), timeout=30).models}
+    for name in ["two_rooms/v1", "two_rooms/latest", "two_rooms/analytic"]:
+        info = models.get(name)
+        if info is None or info.error:
+            fail(f"{name} is not served: {info}")
+        if info.domain != "two_rooms" or info.world_digest != manifest["world_digest"]:
+            fail(f"{name}: domain {info.domain!r}, digest {info.world_digest!r}")
+        if list(info.state_lower) != [0, 0] or list(info.state_upper) != [2, 1]:
+            fail(f"{name}: bounds {list(info.state_lower)} {list(info.state_upper)}")
+        if len(info.action_vectors) != 8 or info.observation_dim != 4:
+            fail(f"{name}: {len(info.action_vectors)} actions, {info.observation_dim} values")
+    if models["two_rooms/analytic"].learned or not models["two_rooms/v1"].learned:
+        fail("the analytic model is listed as learned or the bundle as not")
+    world = stub.GetWorld(planner_pb2.GetWorldRequest(model="two_rooms/latest"), timeout=30)
+    if world.model != "two_rooms/v1" or world.world_json != open(world_file).read():
+        fail(f"GetWorld sent {world.model} and another world file")
+    if world.digest != manifest["world_digest"] or world.map_png:
+        fail("GetWorld's digest is not the bundle's, or a range world came with a map")
+    for model, code in [("floor/oracle", grpc.StatusCode.FAILED_PRECONDITION),
+                        ("nowhere/v1", grpc.StatusCode.INVALID_ARGUMENT)]:
+        try:
+            stub.GetWorld(planner_pb2.GetWorldRequest(model=model), timeout=30)
+            fail(f"GetWorld({model}) succeeded")
+        except grpc.RpcError as e:
+            if e.code() != code:
+                fail(f"GetWorld({model}): {e.code()}, expected {code}")
+    # Task overrides: a rectangle is a trap, a disc is refused and makes no session.
+    task = planner_pb2.TaskOverrides(extra_traps=[planner_pb2.Region(x=0.4, y=0.4, width=0.2,
+                                                                      height=0.2)])
+    reset = stub.Reset(planner_pb2.ResetRequest(model="two_rooms/v1", seed=3, task=task),
+                       timeout=30)
+    if reset.world_digest != manifest["world_digest"] or list(reset.state_upper) != [2, 1]:
+        fail("ResetResponse lacks the world digest or the bounds")
+    try:
+        stub.Reset(planner_pb2.ResetRequest(model="two_rooms/v1", task=planner_pb2.TaskOverrides(
+            extra_traps=[planner_pb2.Region(x=0.5, y=0.5, radius=0.1)])), timeout=30)
+        fail("a disc trap on a world was accepted")
+    except grpc.RpcError as e:
+        if e.code() != grpc.StatusCode.INVALID_ARGUMENT or "rectangles" not in e.details():
+            fail(f"a disc trap: {e.code()} {e.details()}")
+    for what, remote_model, local in [
+            ("learned two_rooms/v1", "two_rooms/v1", ["--model_dir", bundle]),
+            ("two_rooms/analytic", "two_rooms/analytic",
+             ["--world", os.path.join(bundle, "world.json"), "--model_dir", "analytic"])]:
+        tag = remote_model.replace("/", "_")
+        client_json = os.path.join(workdir, f"client.{tag}.json")
+        eval_json = os.path.join(workdir, f"eval.{tag}.json")
+        common = ["--episodes", "2", "--seed", "5", "--json"]
+        run([args.client_bin, "--server", server.address, "--model", remote_model, *common,
+             client_json, "--render", client_json + ".pictures"], timeout=300)
+        run([args.eval_bin, *local, *common, eval_json], timeout=300)
+        compare_actions(client_json, eval_json, 2, what)
+        if not os.path.exists(os.path.join(client_json + ".pictures", "episode_0.png")):
+            fail(f"{what}: no episode picture")
+    # The Python World drives the served model, its world fetched with GetWorld.
+    package = os.path.join(workdir, "package")
+    shutil.copytree(args.python_package, package, ignore=shutil.ignore_patterns(
+        "build", "*.egg-info", "__pycache__"))
+    venv = os.path.join(workdir, "venv")
+    run(["/usr/bin/python3", "-m", "venv", "--system-site-packages", venv])
+    python = os.path.join(venv, "bin", "python")
+    os.environ["VTS_PROTO_DIR"] = args.proto_dir
+    run([python, "-m", "pip", "install", "--no-build-isolation", "--no-index", "--quiet", package],
+        timeout=300)
+    out = run([python, os.path.join(package, "examples", "own_world.py"), "--server",
+               server.address, "--model", "two_rooms/v1", "--episodes", "2", "--seed", "4"],
+              timeout=300)
+    if out.count("episode") < 2:
+        fail("own_world.py did not report two episodes")
+    server.stop()
+
+
 def png_size(path):
     with open(path, "rb") as f:
         head = f.read(24)
@@ -913,10 +1002,10 @@ def main():
     parser.add_argument("scenario", choices=["drain", "client", "loadgen", "python", "node",
                                              "metrics_port", "hostile", "config", "tls", "auth",
                                              "bad_mount", "hot_reload", "redis_password",
-                                             "bad_manifest"])
+                                             "bad_manifest", "world"])
     for flag in ["server_bin", "health_bin", "models", "workdir", "client_bin", "eval_bin",
                  "loadgen_bin", "world_bin", "python_package", "proto_dir", "node_package",
-                 "npm_cache", "world_golden_bin", "world_files"]:
+                 "npm_cache", "world_golden_bin", "world_files", "train_bin", "world_dir"]:
         parser.add_argument("--" + flag, default="")
     args = parser.parse_args()
     run_scenario(args, globals()["scenario_" + args.scenario])
