@@ -244,34 +244,7 @@ double World::RolloutValue(const ParticleSet& belief, Rng& rng) const {
 bool World::IsTerminal(StateRow state) const { return InGoal(state[0], state[1]); }
 
 absl::Status World::ValidateObservation(const Observation& o) const {
-  if (world_->sensor == SensorType::kRange) {
-    if (o.is_image()) {
-      return absl::InvalidArgumentError(absl::StrCat("observation is a ", o.height, "x", o.width,
-                                                     " image; world '", world_->name, "' expects ",
-                                                     spec_.observation_dim, " range readings"));
-    }
-    if (static_cast<int>(o.values.size()) != spec_.observation_dim) {
-      return absl::InvalidArgumentError(absl::StrCat("observation has ", o.values.size(),
-                                                     " values, world '", world_->name,
-                                                     "' expects ", spec_.observation_dim));
-    }
-    for (size_t k = 0; k < o.values.size(); ++k) {
-      if (!std::isfinite(o.values[k])) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("observation value ", k, " is not finite (", o.values[k], ")"));
-      }
-    }
-    return absl::OkStatus();
-  }
-  const int side = world_->image.pixels;
-  if (!o.is_image() || o.height != side || o.width != side || o.channels != 3 ||
-      o.pixels.size() != static_cast<size_t>(side) * side * 3) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "observation is ", o.is_image() ? absl::StrCat(o.height, "x", o.width, "x", o.channels)
-                                        : absl::StrCat(o.values.size(), " values"),
-        "; world '", world_->name, "' expects a ", side, "x", side, " RGB image"));
-  }
-  return absl::OkStatus();
+  return sensor_.Validate(o);
 }
 
 int World::GreedyAction(const ParticleSet& belief) const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absl/strings/str_cat.h"
 #include "core/domain/world_geometry.h"
 
 namespace vts::domain {
@@ -99,6 +100,37 @@ Observation WorldSensor::Sense(double x, double y, Rng& rng) const {
     }
   }
   return o;
+}
+
+absl::Status WorldSensor::Validate(const Observation& o) const {
+  if (world_->sensor == SensorType::kRange) {
+    if (o.is_image()) {
+      return absl::InvalidArgumentError(absl::StrCat("observation is a ", o.height, "x", o.width,
+                                                     " image; world '", world_->name, "' expects ",
+                                                     feature_dim_, " range readings"));
+    }
+    if (static_cast<int>(o.values.size()) != feature_dim_) {
+      return absl::InvalidArgumentError(absl::StrCat("observation has ", o.values.size(),
+                                                     " values, world '", world_->name,
+                                                     "' expects ", feature_dim_));
+    }
+    for (size_t k = 0; k < o.values.size(); ++k) {
+      if (!std::isfinite(o.values[k])) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("observation value ", k, " is not finite (", o.values[k], ")"));
+      }
+    }
+    return absl::OkStatus();
+  }
+  const int side = world_->image.pixels;
+  if (!o.is_image() || o.height != side || o.width != side || o.channels != 3 ||
+      o.pixels.size() != static_cast<size_t>(side) * side * 3) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "observation is ", o.is_image() ? absl::StrCat(o.height, "x", o.width, "x", o.channels)
+                                        : absl::StrCat(o.values.size(), " values"),
+        "; world '", world_->name, "' expects a ", side, "x", side, " RGB image"));
+  }
+  return absl::OkStatus();
 }
 
 Features WorldSensor::Encode(const Observation& o) const {

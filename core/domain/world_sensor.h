@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "core/domain/world_spec.h"
 #include "core/types.h"
 #include "core/util/rng.h"
@@ -36,6 +37,9 @@ class WorldSensor {
   // An observation with noise drawn from `rng` (per beam one normal; per pixel a Bernoulli, then
   // three uniform colours or three normals).
   Observation Sense(double x, double y, Rng& rng) const;
+  // OK for an observation of this sensor's shape (range: feature_dim() finite readings; image: a
+  // pixels×pixels RGB image), else INVALID_ARGUMENT saying what it is and what the world expects.
+  absl::Status Validate(const Observation& o) const;
   // The observation's values as features (no check: the caller validated it).
   Features Encode(const Observation& o) const;
 

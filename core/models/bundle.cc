@@ -263,6 +263,13 @@ absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const st
   return absl::OkStatus();
 }
 
+void AppendMlpShapes(const std::string& net, const std::vector<int>& dims, TensorShapes& out) {
+  for (size_t i = 0; i + 1 < dims.size(); ++i) {
+    out.push_back({absl::StrCat(net, ".", i, ".weight"), {dims[i + 1], dims[i]}});
+    out.push_back({absl::StrCat(net, ".", i, ".bias"), {dims[i + 1]}});
+  }
+}
+
 absl::StatusOr<std::vector<BundleInfo>> ListBundles(const std::string& models_dir) {
   std::error_code ec;
   if (!fs::is_directory(models_dir, ec)) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -77,6 +78,12 @@ absl::Status ReadNormalization(const nlohmann::json& normalization, const char* 
 // with `hidden`; INVALID_ARGUMENT naming a tensor that is missing or of another shape.
 absl::Status BuildMlp(const TensorMap& tensors, const std::string& net, const std::vector<int>& dims,
                       Activation hidden, Mlp& mlp);
+
+// Tensor names and shapes, as an architecture lists what inference needs.
+using TensorShapes = std::vector<std::pair<std::string, std::vector<int64_t>>>;
+
+// The tensors BuildMlp reads for the network `net` of widths `dims`, appended to `out`.
+void AppendMlpShapes(const std::string& net, const std::vector<int>& dims, TensorShapes& out);
 
 // Summary of one bundle found under a models directory.
 struct BundleInfo {

@@ -2,31 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
 #include "core/models/manifest_fields.h"
 #include "core/util/status_macros.h"
+#include "core/models/z_joint.h"
 
 namespace vts::models {
 namespace {
 
 using Json = nlohmann::json;
-
-// Per-thread buffers: models are shared between sessions and threads, and the hot calls must not
-// allocate once the buffers have grown to the largest batch seen.
-struct Scratch {
-  MlpScratch mlp;
-  std::vector<float> input;
-  std::vector<uint64_t> keys;  // Density's distinct-state hash table
-  std::vector<int> slots, row_of;
-};
-Scratch& ThreadScratch() {
-  thread_local Scratch scratch;
-  return scratch;
-}
 
 const std::vector<std::pair<const char*, const std::vector<int> FloorArchitecture::*>> kNets = {
     {"z_obs", &FloorArchitecture::z_obs},   {"z_joint", &FloorArchitecture::z_joint},
@@ -101,16 +87,9 @@ absl::StatusOr<FloorArchitecture> FloorArchitecture::FromJson(const Json& j) {
   return a;
 }
 
-std::vector<std::pair<std::string, std::vector<int64_t>>> FloorArchitecture::InferenceTensors()
-    const {
-  std::vector<std::pair<std::string, std::vector<int64_t>>> out;
-  for (const auto& [net, member] : kNets) {
-    const std::vector<int>& d = this->*member;
-    for (size_t i = 0; i + 1 < d.size(); ++i) {
-      out.push_back({absl::StrCat(net, ".", i, ".weight"), {d[i + 1], d[i]}});
-      out.push_back({absl::StrCat(net, ".", i, ".bias"), {d[i + 1]}});
-    }
-  }
+TensorShapes FloorArchitecture::InferenceTensors() const {
+  TensorShapes out;
+  for (const auto& [net, member] : kNets) AppendMlpShapes(net, this->*member, out);
   out.push_back({"g_log_sigma", {4}});
   return out;
 }
@@ -171,7 +150,7 @@ absl::StatusOr<std::unique_ptr<MlpFloorModel>> MlpFloorModel::FromBundle(const B
 }
 
 void MlpFloorModel::EncodeNormalized(const float* o_norm, Features& out) const {
-  Scratch& s = ThreadScratch();
+  ModelScratch& s = ThreadModelScratch();
   const int m_dim = z_obs_.output_dim();
   const float* m = z_obs_.Forward(o_norm, 4, 1, s.mlp);
   out.resize(m_dim + 4);
@@ -190,52 +169,16 @@ absl::StatusOr<Features> MlpFloorModel::Encode(const Observation& o) const {
 
 void MlpFloorModel::Density(const Features& features, const StateMatrix& states,
                             Eigen::VectorXf& out) const {
-  const int n = static_cast<int>(states.rows());
-  const int m_dim = z_obs_.output_dim(), width = m_dim + 2;
-  out.resize(n);
-  if (n == 0) return;
-  Scratch& s = ThreadScratch();
-  // Resampled beliefs hold many copies of the same state, and the deterministic transition keeps
-  // them identical down the tree: evaluate each distinct state once. Rows are independent in the
-  // kernel, so this changes no bit of the result.
-  size_t table_size = 16;
-  while (table_size < 2 * static_cast<size_t>(n)) table_size *= 2;
-  if (s.keys.size() < table_size) {
-    s.keys.resize(table_size);
-    s.slots.resize(table_size);
-  }
-  if (s.row_of.size() < static_cast<size_t>(n)) s.row_of.resize(n);
-  std::fill(s.slots.begin(), s.slots.begin() + table_size, -1);
-  if (s.input.size() < static_cast<size_t>(n) * width) s.input.resize(static_cast<size_t>(n) * width);
-  int unique = 0;
-  for (int i = 0; i < n; ++i) {
-    uint32_t bx, by;
-    const float x = states(i, 0), y = SeenY(arch_.fold_floors, x, states(i, 1));
-    std::memcpy(&bx, &x, 4);
-    std::memcpy(&by, &y, 4);
-    const uint64_t key = (static_cast<uint64_t>(bx) << 32) | by;
-    size_t h = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (table_size - 1);
-    while (s.slots[h] >= 0 && s.keys[h] != key) h = (h + 1) & (table_size - 1);
-    if (s.slots[h] < 0) {
-      s.slots[h] = unique;
-      s.keys[h] = key;
-      float* row = s.input.data() + static_cast<size_t>(unique) * width;
-      for (int k = 0; k < m_dim; ++k) row[k] = features[k];
-      row[m_dim] = (x - norm_.state_mean[0]) / norm_.state_scale[0];
-      row[m_dim + 1] = (y - norm_.state_mean[1]) / norm_.state_scale[1];
-      ++unique;
-    }
-    s.row_of[i] = s.slots[h];
-  }
-  const float* logits = z_joint_.Forward(s.input.data(), width, unique, s.mlp);
-  const int stride = z_joint_.output_stride();
-  for (int i = 0; i < n; ++i) out[i] = logits[static_cast<size_t>(s.row_of[i]) * stride];
+  const bool fold = arch_.fold_floors;
+  ScoreDistinctStates(
+      z_joint_, features.data(), z_obs_.output_dim(), states, norm_.state_mean, norm_.state_scale,
+      [fold](float x, float y) { return Eigen::Vector2f(x, SeenY(fold, x, y)); }, out);
 }
 
 void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatrix& out) const {
   out.resize(n, 2);
   if (n == 0) return;
-  Scratch& s = ThreadScratch();
+  ModelScratch& s = ThreadModelScratch();
   const int m_dim = z_obs_.output_dim(), e_dim = p_obs_.output_dim();
   const int width = e_dim + arch_.noise_dim;
   float o_norm[4];
@@ -261,7 +204,7 @@ void MlpFloorModel::Propose(const Features& features, int n, Rng& rng, StateMatr
 }
 
 void MlpFloorModel::Generate(StateRow state, Rng& rng, Features& out) const {
-  Scratch& s = ThreadScratch();
+  ModelScratch& s = ThreadModelScratch();
   const int width = 2 + arch_.latent_dim;
   if (s.input.size() < static_cast<size_t>(width)) s.input.resize(width);
   s.input[0] = (state[0] - norm_.state_mean[0]) / norm_.state_scale[0];

@@ -47,7 +47,7 @@ struct FloorArchitecture {
   nlohmann::json ToJson() const;
   static absl::StatusOr<FloorArchitecture> FromJson(const nlohmann::json& j);
   // Names and [out, in] shapes of the tensors inference needs, in the bundle's naming.
-  std::vector<std::pair<std::string, std::vector<int64_t>>> InferenceTensors() const;
+  TensorShapes InferenceTensors() const;
 };
 
 // The y that Z and G see under fold_floors: a state where the floors look alike

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/world_geometry.h"
+#include "core/util/status_macros.h"
 #include "core/util/weighted_draw.h"
 
 namespace vts::models {
@@ -17,21 +18,7 @@ WorldAnalyticModel::WorldAnalyticModel(std::shared_ptr<const domain::WorldSpec> 
 }
 
 absl::StatusOr<Features> WorldAnalyticModel::Encode(const Observation& o) const {
-  const int dim = sensor_.feature_dim();
-  if (world_->sensor == domain::SensorType::kRange) {
-    if (o.is_image() || static_cast<int>(o.values.size()) != dim) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("observation has ", o.values.size(), " values; world '", world_->name,
-                       "' expects ", dim, " range readings"));
-    }
-    for (float v : o.values) {
-      if (!std::isfinite(v)) return absl::InvalidArgumentError("observation value is not finite");
-    }
-  } else if (!o.is_image() || o.channels != 3 || static_cast<int>(o.pixels.size()) != dim) {
-    return absl::InvalidArgumentError(absl::StrCat("observation is not the ", world_->image.pixels,
-                                                   "x", world_->image.pixels,
-                                                   " RGB image of world '", world_->name, "'"));
-  }
+  VTS_RETURN_IF_ERROR(sensor_.Validate(o));
   return sensor_.Encode(o);
 }
 
