@@ -53,6 +53,7 @@ add_library(vts_models
   models/model_loader.cc
   models/model_repository.cc
   models/world_bundle.cc
+  models/world_mlp_model.cc
 )
 target_link_libraries(vts_models
   PUBLIC vts_core nlohmann_json::nlohmann_json absl::status absl::statusor absl::strings

@@ -9,6 +9,7 @@
 #include "core/models/oracle_factory.h"
 #include "core/models/world_analytic_model.h"
 #include "core/models/world_bundle.h"
+#include "core/models/world_mlp_model.h"
 #include "core/util/status_macros.h"
 
 namespace vts::models {
@@ -30,6 +31,8 @@ absl::StatusOr<LoadedModel> LoadModel(const std::string& path_or_oracle,
     VTS_ASSIGN_OR_RETURN(loaded.model, MlpFloorModel::FromBundle(bundle));
   } else if (type == kLightDarkArchitectureType) {
     VTS_ASSIGN_OR_RETURN(loaded.model, LightDarkModel::FromBundle(bundle));
+  } else if (type == kWorldArchitectureType) {
+    VTS_ASSIGN_OR_RETURN(loaded.model, WorldMlpModel::FromBundle(bundle, loaded.world));
   } else {
     return absl::InvalidArgumentError(absl::StrCat("model bundle ", path_or_oracle,
                                                    " has unknown architecture type '", type, "'"));
