@@ -95,6 +95,7 @@ if(Torch_FOUND)
     training/lightdark_nets.cc
     training/lightdark_trainer.cc
     training/mlp_net.cc
+    training/mlp_zpg.cc
     training/proposal_net.cc
     training/torch_runtime.cc
     training/train_loop.cc

@@ -9,11 +9,6 @@ namespace {
 
 using domain::FloorPositioning;
 
-void FillNormal(Rng& rng, torch::Tensor& t) {
-  float* p = t.data_ptr<float>();
-  for (int64_t i = 0; i < t.numel(); ++i) p[i] = static_cast<float>(rng.Normal());
-}
-
 void SenseNormalized(const Eigen::Vector2f& s, Rng& rng, const models::FloorNormalization& norm,
                      float* out) {
   const auto d = FloorPositioning::WallDistances(s[0], s[1]);

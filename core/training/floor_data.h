@@ -3,29 +3,17 @@
 // (docs/method.md §5): true pairs (s*, o) with half the states in the wall bands and half
 // anywhere, K perturbed particles per pair (each paired with its own pair's observation), and for G
 // a few states with many noisy observations each. All randomness comes from a vts::Rng, so a batch
-// is a pure function of the seed it was drawn with. Tensors are normalized as in the bundle.
+// is a pure function of the seed it was drawn with. Tensors are normalized as in the bundle; the
+// batch types are mlp_zpg.h's (D = 4).
 #pragma once
 
 #include <torch/torch.h>
 
 #include "core/models/mlp_floor_model.h"
+#include "core/training/mlp_zpg.h"
 #include "core/util/rng.h"
 
 namespace vts::training {
-
-struct ZpBatch {
-  torch::Tensor states;     // [B, 2] true states s*
-  torch::Tensor obs;        // [B, 4] their observations
-  torch::Tensor perturbed;  // [B, K, 2] s̃ ~ N(s*, σ²), row b belongs to obs[b]
-  torch::Tensor noise;      // [B, K, noise_dim] ε for P
-  torch::Tensor uniform;    // [B, K, 2] states uniform in the map (background negatives)
-};
-
-struct GBatch {
-  torch::Tensor states;  // [N·M, 2], each state repeated M times
-  torch::Tensor obs;     // [N·M, 4], M independent observations of it
-  torch::Tensor noise;   // [N·M, latent] ε for the reparameterization
-};
 
 // A state uniformly in the map (wall_band = false) or uniformly in the wall bands.
 Eigen::Vector2f SampleFloorState(Rng& rng, bool wall_band);

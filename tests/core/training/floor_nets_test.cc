@@ -34,7 +34,7 @@ TEST(FloorNetsTest, ExportMatchesArchitectureAndInference) {
   ZNet z(arch);
   ProposalNet p(arch.p_obs, arch.p_joint);
   CvaeNet g(FloorCvaeShape(arch));
-  const models::TensorMap tensors = ExportFloorTensors(z, p, g);
+  const models::TensorMap tensors = ExportMlpZpgTensors(z, p, g);
   const auto expected = arch.InferenceTensors();
   ASSERT_EQ(tensors.size(), expected.size());
   for (const auto& [name, shape] : expected) {
