@@ -99,6 +99,8 @@ if(Torch_FOUND)
     training/proposal_net.cc
     training/torch_runtime.cc
     training/train_loop.cc
+    training/world_data.cc
+    training/world_trainer.cc
   )
   target_link_libraries(vts_training PUBLIC vts_models ${TORCH_LIBRARIES} PRIVATE vts_warnings)
   target_compile_definitions(vts_training PRIVATE VTS_GIT_VERSION="${VTS_GIT_VERSION}")

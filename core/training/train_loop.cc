@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "core/models/world_bundle.h"
 #include "core/training/torch_runtime.h"
 #include "core/util/progress_bar.h"
 #include "core/util/status_macros.h"
@@ -210,6 +211,9 @@ absl::Status WriteBundleAt(const fs::path& dir, const TrainLoopOptions& loop,
                 {"normalization", task.normalization()},
                 {"training", training}};
   if (!setup.agent_defaults.is_null()) manifest[models::kAgentDefaultsKey] = setup.agent_defaults;
+  if (setup.world != nullptr) {
+    VTS_RETURN_IF_ERROR(models::WriteBundleWorld(*setup.world, dir.string(), manifest));
+  }
   return models::WriteBundle(dir.string(), manifest, task.ExportTensors());
 }
 

@@ -20,6 +20,7 @@
 
 #include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
+#include "core/domain/world_spec.h"
 #include "core/models/bundle.h"
 #include "core/util/rng.h"
 
@@ -78,6 +79,9 @@ struct TrainingSetup {
   // The manifest's "agent_defaults" (core/agent/tuned_options.h): the planner and filter values
   // the domain's models are served with; null writes none.
   nlohmann::json agent_defaults;
+  // A world file's models: every bundle written (snapshots too) carries the world
+  // (models::WriteBundleWorld); null for the built-in domains.
+  std::shared_ptr<const domain::WorldSpec> world;
 };
 
 struct LossSummary {

@@ -30,9 +30,10 @@ if(TARGET vts_training)
   vts_add_test(training/floor_nets_test LIBS vts_training)
   vts_add_test(training/floor_trainer_test LIBS vts_training vts_quick_eval)
   vts_add_test(training/lightdark_training_test LIBS vts_training vts_models)
+  vts_add_test(training/world_trainer_test LIBS vts_training vts_models)
   # LibTorch's headers trip -Wpedantic/-Wextra.
   foreach(t core_training_floor_nets_test core_training_floor_trainer_test
-            core_training_lightdark_training_test)
+            core_training_lightdark_training_test core_training_world_trainer_test)
     target_compile_options(${t} PRIVATE -Wno-pedantic -Wno-extra -Wno-unused-parameter)
   endforeach()
 endif()
