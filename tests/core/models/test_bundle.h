@@ -21,10 +21,11 @@ inline nlohmann::json TestManifest(const FloorArchitecture& arch) {
   return m;
 }
 
-inline TensorMap TestTensors(const FloorArchitecture& arch) {
+// Deterministic pseudo-random tensors of the given shapes, scaled by 1/√fan-in.
+inline TensorMap PseudoRandomTensors(const TensorShapes& shapes) {
   TensorMap tensors;
   int counter = 0;
-  for (const auto& [name, shape] : arch.InferenceTensors()) {
+  for (const auto& [name, shape] : shapes) {
     Tensor t;
     t.shape = shape;
     int64_t n = 1;
@@ -33,6 +34,11 @@ inline TensorMap TestTensors(const FloorArchitecture& arch) {
     for (int64_t i = 0; i < n; ++i) t.data.push_back(scale * std::sin(0.731f * (counter++)));
     tensors[name] = std::move(t);
   }
+  return tensors;
+}
+
+inline TensorMap TestTensors(const FloorArchitecture& arch) {
+  TensorMap tensors = PseudoRandomTensors(arch.InferenceTensors());
   tensors["g_log_sigma"].data = {-3.0f, -3.0f, -3.0f, -3.0f};
   return tensors;
 }

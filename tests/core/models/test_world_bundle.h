@@ -5,7 +5,6 @@
 // anything else that needs a learned world bundle without training.
 #pragma once
 
-#include <cmath>
 #include <string>
 
 #include "core/domain/world_spec.h"
@@ -13,6 +12,7 @@
 #include "core/models/world_bundle.h"
 #include "core/models/world_mlp_model.h"
 #include "core/util/status_macros.h"
+#include "tests/core/models/test_bundle.h"
 
 namespace vts::models::testing {
 
@@ -31,17 +31,7 @@ inline nlohmann::json TestWorldManifest(const domain::WorldSpec& world,
 }
 
 inline TensorMap TestWorldTensors(const WorldArchitecture& arch) {
-  TensorMap tensors;
-  int counter = 0;
-  for (const auto& [name, shape] : arch.InferenceTensors()) {
-    Tensor t;
-    t.shape = shape;
-    int64_t n = 1;
-    for (int64_t d : shape) n *= d;
-    const float scale = 1.0f / std::sqrt(static_cast<float>(shape.back()));
-    for (int64_t i = 0; i < n; ++i) t.data.push_back(scale * std::sin(0.731f * (counter++)));
-    tensors[name] = std::move(t);
-  }
+  TensorMap tensors = PseudoRandomTensors(arch.InferenceTensors());
   for (float& v : tensors["g_log_sigma"].data) v = -2.0f;
   return tensors;
 }

@@ -14,12 +14,15 @@
 #include "core/domain/floor_positioning.h"
 #include "core/models/model_loader.h"
 #include "core/training/floor_data.h"
+#include "tests/core/training/train_test_files.h"
 #include "tests/testing/status_matchers.h"
 
 namespace vts::training {
 namespace {
 
 namespace fs = std::filesystem;
+using ::vts::training::testing::LoggedSteps;
+using ::vts::training::testing::ReadAll;
 using ::vts::testing::IsOk;
 
 FloorTrainOptions SmallRun(const std::string& name, int steps) {
@@ -32,11 +35,6 @@ FloorTrainOptions SmallRun(const std::string& name, int steps) {
   o.loop.progress = false;
   o.loop.checkpoint_every = 0;
   return o;
-}
-
-std::string ReadAll(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(FloorTrainerTest, ShortRunLowersLossesAndWritesBundle) {
@@ -69,13 +67,6 @@ TEST(FloorTrainerTest, ShortRunLowersLossesAndWritesBundle) {
   EXPECT_GT(wins, kTrials * 8 / 10);
 }
 
-std::vector<std::string> LoggedSteps(const FloorTrainOptions& o) {
-  std::ifstream in(fs::path(o.loop.out_dir) / "train_log.csv");
-  std::vector<std::string> steps;
-  for (std::string line; std::getline(in, line);) steps.push_back(line.substr(0, line.find(',')));
-  return steps;
-}
-
 TEST(FloorTrainerTest, DeterministicAndResumable) {
   FloorTrainOptions a = SmallRun("full", 40);
   auto straight = TrainFloorModels(a);
@@ -100,7 +91,7 @@ TEST(FloorTrainerTest, DeterministicAndResumable) {
     EXPECT_EQ(resumed->First(loss), straight->First(loss)) << loss;
     EXPECT_EQ(resumed->Last(loss), straight->Last(loss)) << loss;
   }
-  EXPECT_EQ(LoggedSteps(c), LoggedSteps(a));
+  EXPECT_EQ(LoggedSteps(c.loop.out_dir), LoggedSteps(a.loop.out_dir));
   EXPECT_TRUE(fs::exists(fs::path(c.loop.out_dir) / "checkpoint" / "bundle_30" / "manifest.json"));
 }
 

@@ -17,6 +17,7 @@
 #include "core/models/world_bundle.h"
 #include "core/training/world_data.h"
 #include "tests/core/models/test_world_bundle.h"
+#include "tests/core/training/train_test_files.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/test_worlds.h"
 
@@ -24,6 +25,8 @@ namespace vts::training {
 namespace {
 
 namespace fs = std::filesystem;
+using ::vts::training::testing::LoggedSteps;
+using ::vts::training::testing::ReadAll;
 using ::testing::HasSubstr;
 using ::vts::testing::IsOk;
 using ::vts::testing::ParseOrDie;
@@ -41,11 +44,6 @@ WorldTrainOptions SmallRun(const std::string& name, const std::string& json, int
   o.loop.progress = false;
   o.loop.checkpoint_every = 0;
   return o;
-}
-
-std::string ReadAll(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // The share of `trials` pairs in which Z scores the state the observation was sensed at above a
@@ -151,13 +149,6 @@ TEST(WorldDataTest, StatesAreFreeAndNoiseRegionsGetTheirShare) {
   EXPECT_DOUBLE_EQ(image.PerturbSigma({0.2f, 0.5f}), 0.4 / 8);
 }
 
-std::vector<std::string> LoggedSteps(const WorldTrainOptions& o) {
-  std::ifstream in(fs::path(o.loop.out_dir) / "train_log.csv");
-  std::vector<std::string> steps;
-  for (std::string line; std::getline(in, line);) steps.push_back(line.substr(0, line.find(',')));
-  return steps;
-}
-
 TEST(WorldTrainerTest, DeterministicAndResumable) {
   const std::string json = vts::testing::TwoRoomsJson();
   WorldTrainOptions a = SmallRun("full", json, 40, 16);
@@ -185,7 +176,7 @@ TEST(WorldTrainerTest, DeterministicAndResumable) {
   for (const char* loss : {"p_loss", "z_loss", "g_loss", "g_nll", "g_kl"}) {
     EXPECT_EQ(resumed->Last(loss), straight->Last(loss)) << loss;
   }
-  EXPECT_EQ(LoggedSteps(c), LoggedSteps(a));
+  EXPECT_EQ(LoggedSteps(c.loop.out_dir), LoggedSteps(a.loop.out_dir));
 }
 
 TEST(WorldTrainerTest, ResumeRefusesAnotherWorldFileOrOtherOptions) {
