@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/agent/agent.h"
+#include "core/agent/tuned_options.h"
 #include "core/domain/floor_positioning.h"
 #include "core/eval/episode_runner.h"
 #include "core/eval/local_controller.h"
@@ -17,8 +18,8 @@ absl::StatusOr<eval::EpisodeResult> RunOne(
     const std::shared_ptr<const domain::Domain>& domain,
     const std::shared_ptr<const models::ObservationModel>& model, const QuickEvalOptions& o,
     int index) {
-  // The paper's options: a Floor bundle carries no agent_defaults (core/agent/tuned_options.h).
-  agent::AgentOptions options;
+  VTS_ASSIGN_OR_RETURN(agent::AgentOptions options,
+                       agent::TunedAgentOptions(o.agent_defaults, "the model's agent_defaults"));
   options.filter.likelihood_rule = o.rule;
   options.planner.likelihood_rule = o.rule;
   options.planner.max_queries = o.max_queries;
@@ -35,7 +36,8 @@ absl::StatusOr<eval::EpisodeResult> RunOne(
 
 absl::StatusOr<eval::Summary> RunQuickEval(std::shared_ptr<const models::ObservationModel> model,
                                            const QuickEvalOptions& o) {
-  auto domain = std::make_shared<const domain::FloorPositioning>();
+  const std::shared_ptr<const domain::Domain> domain =
+      o.domain != nullptr ? o.domain : std::make_shared<const domain::FloorPositioning>();
   std::vector<absl::StatusOr<eval::EpisodeResult>> episodes(o.episodes);
   std::vector<std::thread> workers;
   const int threads = std::max(1, std::min(o.threads, o.episodes));
