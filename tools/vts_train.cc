@@ -35,6 +35,10 @@ ABSL_FLAG(std::string, world, "",
           "a vts.world/v1 file: train its models (docs/worlds.md) instead of --domain's");
 ABSL_FLAG(bool, check, false,
           "with --world: validate the file, print a one-line summary and exit (1 when refused)");
+ABSL_FLAG(std::optional<double>, p_energy, std::nullopt,
+          "world: weight of the energy score of P's proposals in P's loss (default 0)");
+ABSL_FLAG(std::optional<double>, lr_final, std::nullopt,
+          "world: cosine learning-rate decay to this fraction of the rate (default 1: constant)");
 ABSL_FLAG(std::optional<double>, region_share, std::nullopt,
           "world: share of the training states drawn in the sensor's noise regions (default 0.25)");
 ABSL_FLAG(std::string, out, "", "bundle folder to write, e.g. models/floor/v2 (required to train)");
@@ -147,6 +151,8 @@ absl::StatusOr<FloorTrainOptions> FloorFromFlags() {
   VTS_RETURN_IF_ERROR(RefuseFor("--domain floor", FLAGS_refresh, "refresh"));
   VTS_RETURN_IF_ERROR(RefuseFor("--domain floor", FLAGS_arch, "arch"));
   VTS_RETURN_IF_ERROR(RefuseFor("--domain floor", FLAGS_region_share, "region_share"));
+  VTS_RETURN_IF_ERROR(RefuseFor("--domain floor", FLAGS_p_energy, "p_energy"));
+  VTS_RETURN_IF_ERROR(RefuseFor("--domain floor", FLAGS_lr_final, "lr_final"));
   FloorTrainOptions o;
   SharedFromFlags(o, 1, 1);
   VTS_ASSIGN_OR_RETURN(o.uniform_negatives, UniformSetFromFlags("for --domain floor"));
@@ -163,6 +169,8 @@ absl::StatusOr<LightDarkTrainOptions> LightDarkFromFlags() {
   VTS_RETURN_IF_ERROR(RefuseFor("--domain lightdark", FLAGS_width, "width"));
   VTS_RETURN_IF_ERROR(RefuseFor("--domain lightdark", FLAGS_z_joint_width, "z_joint_width"));
   VTS_RETURN_IF_ERROR(RefuseFor("--domain lightdark", FLAGS_region_share, "region_share"));
+  VTS_RETURN_IF_ERROR(RefuseFor("--domain lightdark", FLAGS_p_energy, "p_energy"));
+  VTS_RETURN_IF_ERROR(RefuseFor("--domain lightdark", FLAGS_lr_final, "lr_final"));
   if (absl::GetFlag(FLAGS_eval_episodes).has_value()) {
     return absl::InvalidArgumentError(
         "--eval_episodes evaluates Floor bundles; evaluate a lightdark bundle with vts-eval");
@@ -294,6 +302,8 @@ absl::StatusOr<WorldTrainOptions> WorldFromFlags(std::shared_ptr<const domain::W
   SharedFromFlags(o, 1, 1);
   VTS_ASSIGN_OR_RETURN(o.uniform_negatives, UniformSetFromFlags("with --world"));
   if (const auto v = absl::GetFlag(FLAGS_region_share)) o.region_share = *v;
+  if (const auto v = absl::GetFlag(FLAGS_p_energy)) o.p_energy = *v;
+  if (const auto v = absl::GetFlag(FLAGS_lr_final)) o.lr_final = *v;
   if (const std::optional<int> width = absl::GetFlag(FLAGS_width)) {
     o.arch = models::WorldArchitecture::ForWorld(*world, *width);
   }

@@ -1,6 +1,7 @@
 #include "core/training/mlp_zpg.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 
@@ -35,8 +36,45 @@ std::vector<std::string> MlpZpgTask::loss_names() const {
 
 int MlpZpgTask::total_steps() const { return std::max(schedule_.zp_steps, schedule_.g_steps); }
 
+namespace {
+
+// `base` decayed along a half cosine from 1 at step 0 to `final` at step `total`.
+double Decayed(double base, double final, int step, int total) {
+  if (final == 1.0 || total <= 1) return base;
+  const double t = std::min(1.0, static_cast<double>(step) / (total - 1));
+  return base * (final + (1.0 - final) * 0.5 * (1.0 + std::cos(M_PI * t)));
+}
+
+void SetLr(torch::optim::Adam& opt, double lr) {
+  for (auto& group : opt.param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
+}
+
+// The energy score of K samples x [B, K, 2] against y [B, 2], averaged over the batch.
+torch::Tensor EnergyScore(const torch::Tensor& x, const torch::Tensor& y) {
+  const int64_t k = x.size(1);
+  // A small ε keeps the norm's gradient finite where two points coincide.
+  const auto norm = [](const torch::Tensor& d) { return (d.pow(2).sum(-1) + 1e-12).sqrt(); };
+  const torch::Tensor to_truth = norm(x - y.unsqueeze(1)).mean(1);
+  const torch::Tensor pairwise = norm(x.unsqueeze(2) - x.unsqueeze(1)).sum({1, 2}) /
+                                 static_cast<double>(k * std::max<int64_t>(k - 1, 1));
+  return (to_truth - 0.5 * pairwise).mean();
+}
+
+}  // namespace
+
+void MlpZpgTask::SetLearningRates(int step) {
+  if (schedule_.lr_final == 1.0) return;
+  const double zp = Decayed(schedule_.zp_lr, schedule_.lr_final, step, schedule_.zp_steps);
+  SetLr(nets_.z_opt, zp);
+  SetLr(nets_.p_opt, zp);
+  SetLr(nets_.g_opt, Decayed(schedule_.g_lr, schedule_.lr_final, step, schedule_.g_steps));
+}
+
 StepLosses MlpZpgTask::Step(int step, Rng& rng) {
   StepLosses losses(5);
+  SetLearningRates(step);
   if (step < schedule_.zp_steps) ZpStep(SampleZp(rng), losses);
   if (step < schedule_.g_steps) GStep(SampleG(step, rng), losses);
   return losses;
@@ -61,7 +99,8 @@ void MlpZpgTask::ZpStep(const ZpBatch& b, StepLosses& losses) {
   torch::Tensor s_hat = nets_.p->forward(b.obs, b.noise);
   {
     const torch::Tensor m = nets_.z->Features(b.obs).detach().unsqueeze(1).expand({-1, k, -1});
-    const torch::Tensor p_loss = -torch::log_sigmoid(nets_.z->Logit(m, s_hat)).mean();
+    torch::Tensor p_loss = -torch::log_sigmoid(nets_.z->Logit(m, s_hat)).mean();
+    if (schedule_.p_energy > 0) p_loss = p_loss + schedule_.p_energy * EnergyScore(s_hat, b.states);
     nets_.p_opt.zero_grad();
     p_loss.backward();
     nets_.p_opt.step();

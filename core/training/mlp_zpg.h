@@ -66,6 +66,15 @@ class MlpZpgTask : public TrainingTask {
     int zp_steps = 0, g_steps = 0;
     bool uniform_negatives = true;  // the third negative set of docs/method.md §5
     double zp_lr = 1e-3, g_lr = 1e-3, g_beta = 1.0;
+    // Weight of the energy score of P's K proposals against the true state in P's loss (0: the
+    // adversarial loss alone). The energy score E‖ŝ − s*‖ − ½E‖ŝ − ŝ'‖ is a strictly proper
+    // scoring rule: it is least when the proposals are distributed as the states that produce
+    // the observation, every look-alike place included, where the adversarial loss alone lets P
+    // settle on one of them.
+    double p_energy = 0.0;
+    // Cosine decay of every learning rate over its phase's steps, down to this fraction of it
+    // (1: constant).
+    double lr_final = 1.0;
   };
 
   // The networks are built here, in the order z, p, g (their initial weights follow torch's
@@ -74,7 +83,7 @@ class MlpZpgTask : public TrainingTask {
   MlpZpgTask(const Architecture& arch, const CvaeShape& g_shape, const Schedule& schedule)
       : schedule_(schedule), nets_(arch, g_shape, schedule.zp_lr, schedule.g_lr) {}
 
-  // p_loss, z_loss, g_loss, g_nll, g_kl.
+  // p_loss, z_loss, g_loss, g_nll, g_kl (p_loss: adversarial + p_energy · energy score).
   std::vector<std::string> loss_names() const override;
   int total_steps() const override;
   StepLosses Step(int step, Rng& rng) override;
@@ -93,6 +102,8 @@ class MlpZpgTask : public TrainingTask {
  private:
   void ZpStep(const ZpBatch& b, StepLosses& losses);
   void GStep(const GBatch& b, StepLosses& losses);
+  // Sets the learning rates of step `step` (a pure function of it, so a resumed run is exact).
+  void SetLearningRates(int step);
 
   const Schedule schedule_;
   ZpgNets<ZNet> nets_;

@@ -28,6 +28,9 @@ absl::Status ValidateOptions(const WorldTrainOptions& o) {
   if (!(o.zp_lr > 0) || !(o.g_lr > 0) || !(o.g_beta >= 0)) {
     return absl::InvalidArgumentError("learning rates must be positive and g_beta ≥ 0");
   }
+  if (!(o.p_energy >= 0) || !(o.lr_final > 0 && o.lr_final <= 1)) {
+    return absl::InvalidArgumentError("p_energy must be ≥ 0 and lr_final in (0, 1]");
+  }
   if (!(o.region_share >= 0 && o.region_share <= 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("region_share must be in [0, 1], not ", o.region_share));
@@ -54,6 +57,8 @@ TrainingSetup Setup(const WorldTrainOptions& o) {
                            {"zp_lr", o.zp_lr},
                            {"g_lr", o.g_lr},
                            {"g_beta", o.g_beta},
+                           {"p_energy", o.p_energy},
+                           {"lr_final", o.lr_final},
                            {"g_states", o.g_states},
                            {"g_obs_per_state", o.g_obs_per_state},
                            {"normalization_samples", o.normalization_samples},
@@ -72,7 +77,8 @@ class WorldTask final : public MlpZpgTask {
  public:
   explicit WorldTask(const WorldTrainOptions& o)
       : MlpZpgTask(o.arch, WorldCvaeShape(o.arch),
-                   {o.zp_steps, o.g_steps, o.uniform_negatives, o.zp_lr, o.g_lr, o.g_beta}),
+                   {o.zp_steps, o.g_steps, o.uniform_negatives, o.zp_lr, o.g_lr, o.g_beta,
+                    o.p_energy, o.lr_final}),
         o_(o),
         sampler_(o.world, o.region_share),
         norm_(Normalization(sampler_, o)) {}

@@ -30,6 +30,8 @@ struct WorldTrainOptions {
   double zp_lr = 1e-3;
   double g_lr = 1e-3;
   double g_beta = 1.0;  // weight of G's KL term
+  double p_energy = 0.0;  // weight of the energy score in P's loss (mlp_zpg.h)
+  double lr_final = 1.0;  // cosine learning-rate decay to this fraction (1: constant)
   int g_states = 16;    // G batch: states × observations per state
   int g_obs_per_state = 8;
   int normalization_samples = 20000;  // observations behind the bundle's normalization
