@@ -258,7 +258,7 @@ absl::Status Evaluate(const std::string& model_path,
         world != nullptr ? world->name : (model_path == "oracle" ? "floor" : "");
     VTS_ASSIGN_OR_RETURN(models::LoadedModel loaded, models::LoadModel(model_path, expected));
     if (world != nullptr && loaded.world != nullptr &&
-        models::WorldDigest(*loaded.world) != models::WorldDigest(*world)) {
+        domain::WorldDigest(*loaded.world) != domain::WorldDigest(*world)) {
       return absl::InvalidArgumentError(absl::StrCat(
           model_path, " was trained on another version of world '", world->name, "'"));
     }

@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "core/domain/floor_positioning.h"
 #include "core/models/manifest_fields.h"
-#include "core/util/status_macros.h"
 #include "core/models/z_joint.h"
+#include "core/util/status_macros.h"
 
 namespace vts::models {
 namespace {

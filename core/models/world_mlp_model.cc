@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/domain/world_geometry.h"
+#include "core/models/manifest_fields.h"
 #include "core/models/z_joint.h"
 #include "core/util/status_macros.h"
 
@@ -20,16 +21,6 @@ const std::vector<std::pair<const char*, Widths>> kNets = {
     {"z_obs", &WorldArchitecture::z_obs},   {"z_joint", &WorldArchitecture::z_joint},
     {"p_obs", &WorldArchitecture::p_obs},   {"p_joint", &WorldArchitecture::p_joint},
     {"g_enc", &WorldArchitecture::g_enc},   {"g_dec", &WorldArchitecture::g_dec}};
-
-absl::Status ReadPositiveInt(const Json& j, const char* key, int& out) {
-  if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<int64_t>() < 1 ||
-      j[key].get<int64_t>() > 65536) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("architecture.", key, " must be an integer in [1, 65536]"));
-  }
-  out = j[key].get<int>();
-  return absl::OkStatus();
-}
 
 }  // namespace
 
@@ -94,17 +85,19 @@ Json WorldArchitecture::ToJson() const {
 }
 
 absl::StatusOr<WorldArchitecture> WorldArchitecture::FromJson(const Json& j) {
-  if (!j.is_object() || j.value("type", "") != kWorldArchitectureType) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("manifest architecture.type must be '", kWorldArchitectureType, "'"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject o, ManifestObject::Of(j, "architecture"));
+  VTS_ASSIGN_OR_RETURN(const std::string type, o.String("type"));
+  if (type != kWorldArchitectureType) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture.type is ", DescribeJson(type),
+                                                   "; must be '", kWorldArchitectureType, "'"));
   }
   WorldArchitecture a;
   for (const auto& [name, member] : kNets) {
     VTS_ASSIGN_OR_RETURN(a.*member, ReadWidths(j, name, 2));
   }
-  VTS_RETURN_IF_ERROR(ReadPositiveInt(j, "obs_dim", a.obs_dim));
-  VTS_RETURN_IF_ERROR(ReadPositiveInt(j, "latent_dim", a.latent_dim));
-  VTS_RETURN_IF_ERROR(ReadPositiveInt(j, "noise_dim", a.noise_dim));
+  VTS_ASSIGN_OR_RETURN(a.obs_dim, o.Int("obs_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.latent_dim, o.Int("latent_dim", 1, 65536));
+  VTS_ASSIGN_OR_RETURN(a.noise_dim, o.Int("noise_dim", 1, 65536));
   VTS_RETURN_IF_ERROR(a.Validate());
   return a;
 }
@@ -143,7 +136,7 @@ Json WorldNormalization::ToJson() const {
 }
 
 absl::StatusOr<WorldNormalization> WorldNormalization::FromJson(const Json& j, int groups) {
-  if (!j.is_object()) return absl::InvalidArgumentError("manifest lacks a normalization object");
+  VTS_RETURN_IF_ERROR(ManifestObject::Of(j, "normalization").status());
   WorldNormalization n;
   n.obs_mean.resize(groups);
   n.obs_scale.resize(groups);
@@ -169,17 +162,18 @@ absl::StatusOr<std::unique_ptr<WorldMlpModel>> WorldMlpModel::FromBundle(
         "bundle ", bundle.path, " has architecture ", kWorldArchitectureType,
         " but carries no world file (manifest key \"world\")"));
   }
-  const Json& m = bundle.manifest;
-  if (m.value("domain", "") != world->name) {
+  VTS_ASSIGN_OR_RETURN(const ManifestObject m, ManifestObject::Of(bundle.manifest, ""));
+  VTS_ASSIGN_OR_RETURN(const std::string domain, m.String("domain"));
+  if (domain != world->name) {
     return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " is for domain '",
-                                                   m.value("domain", ""), "', not the world '",
-                                                   world->name, "' it carries"));
+                                                   domain, "', not the world '", world->name,
+                                                   "' it carries"));
   }
-  if (!m.contains("architecture")) {
-    return absl::InvalidArgumentError(absl::StrCat("bundle ", bundle.path, " has no architecture"));
-  }
+  VTS_ASSIGN_OR_RETURN(const ManifestObject architecture, m.Object("architecture"));
+  VTS_ASSIGN_OR_RETURN(const ManifestObject normalization, m.Object("normalization"));
+  VTS_ASSIGN_OR_RETURN(const std::string name, m.OptionalString("name", bundle.path));
   std::unique_ptr<WorldMlpModel> model(new WorldMlpModel(std::move(world)));
-  VTS_ASSIGN_OR_RETURN(model->arch_, WorldArchitecture::FromJson(m["architecture"]));
+  VTS_ASSIGN_OR_RETURN(model->arch_, WorldArchitecture::FromJson(architecture.json()));
   const int dim = model->sensor_.feature_dim();
   if (model->arch_.obs_dim != dim) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -187,10 +181,7 @@ absl::StatusOr<std::unique_ptr<WorldMlpModel>> WorldMlpModel::FromBundle(
         model->world_->name, "' observes ", dim, " values"));
   }
   const int groups = WorldNormalization::ObservationGroups(*model->world_);
-  VTS_ASSIGN_OR_RETURN(
-      model->norm_,
-      WorldNormalization::FromJson(m.contains("normalization") ? m["normalization"] : Json(),
-                                   groups));
+  VTS_ASSIGN_OR_RETURN(model->norm_, WorldNormalization::FromJson(normalization.json(), groups));
   const TensorMap& t = bundle.tensors;
   const WorldArchitecture& a = model->arch_;
   VTS_RETURN_IF_ERROR(BuildMlp(t, "z_obs", a.z_obs, Activation::kRelu, model->z_obs_));
@@ -211,8 +202,7 @@ absl::StatusOr<std::unique_ptr<WorldMlpModel>> WorldMlpModel::FromBundle(
       model->hi_.push_back((255.0f - model->norm_.obs_mean[g]) / model->norm_.obs_scale[g]);
     }
   }
-  model->specs_ = {m.value("name", bundle.path), model->world_->name, 2, a.m_dim() + a.e_dim(),
-                   true};
+  model->specs_ = {name, model->world_->name, 2, a.m_dim() + a.e_dim(), true};
   return model;
 }
 

@@ -62,7 +62,7 @@ TrainingSetup Setup(const WorldTrainOptions& o) {
                            {"g_states", o.g_states},
                            {"g_obs_per_state", o.g_obs_per_state},
                            {"normalization_samples", o.normalization_samples},
-                           {"world_digest", models::WorldDigest(*o.world)}},
+                           {"world_digest", domain::WorldDigest(*o.world)}},
                       Json()};
   setup.world = o.world;
   return setup;

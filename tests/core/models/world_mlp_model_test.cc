@@ -216,7 +216,7 @@ TEST_F(WorldBundleRefusalTest, NormalizationOfAnotherSize) {
   m["normalization"]["obs_mean"] = {0.5, 0.5, 0.5};
   WriteManifest(m);
   EXPECT_THAT(Load(), StatusIs(absl::StatusCode::kInvalidArgument,
-                               HasSubstr("normalization.obs_mean must be an array of 8")));
+                               HasSubstr("normalization.obs_mean is an array of 3; must be an array of 8")));
 }
 
 TEST_F(WorldBundleRefusalTest, MissingWorldFile) {

@@ -87,8 +87,8 @@ TEST(WorldTrainerTest, TinyWorldTrainsInSecondsAndItsZRanksTheTruth) {
   const nlohmann::json manifest = nlohmann::json::parse(in);
   EXPECT_EQ(manifest["domain"], "two_rooms");
   EXPECT_EQ(manifest["name"], "two_rooms/world_trainer_test_short");
-  EXPECT_EQ(manifest[models::kWorldDigestKey], models::WorldDigest(*o.world));
-  EXPECT_EQ(manifest["training"]["world_digest"], models::WorldDigest(*o.world));
+  EXPECT_EQ(manifest[models::kWorldDigestKey], domain::WorldDigest(*o.world));
+  EXPECT_EQ(manifest["training"]["world_digest"], domain::WorldDigest(*o.world));
   EXPECT_EQ(manifest["training"]["zp_steps"], 300);
   EXPECT_EQ(manifest["training"]["region_share"], 0.25);
   EXPECT_GT(manifest["training"]["wall_seconds"].get<double>(), 0.0);
