@@ -75,15 +75,27 @@ absl::Status Agent::Observe(std::optional<int> executed_action, const Observatio
     return absl::InvalidArgumentError(
         "observation: its values encode to non-finite features (far outside the domain's range)");
   }
+  // The update runs on copies: finite features can still overflow a learned model further on
+  // (floor/v1's proposer turned features near 1e38 into NaN states), and an update that leaves a
+  // non-finite belief is refused with the agent unchanged.
+  belief::ParticleBelief next = belief_;
+  Rng rng = rng_;
   bool plausible = true;
   if (executed_action.has_value()) {
-    filter_.ResampleIfDue(*last_features_, rng_, belief_);
-    plausible = filter_.Predict(*executed_action, rng_, belief_);
+    filter_.ResampleIfDue(*last_features_, rng, next);
+    plausible = filter_.Predict(*executed_action, rng, next);
   }
-  if (plausible) plausible = filter_.Reweight(features, belief_);
+  if (plausible) plausible = filter_.Reweight(features, next);
   // No particle explains the history any more: start over from what this observation suggests.
+  if (!plausible) filter_.Reseed(features, rng, next);
+  if (!next.particles.states.allFinite() || !next.particles.weights.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "observation: model '", model_->specs().name,
+        "' turned it into a non-finite belief (values far outside the domain's range)"));
+  }
+  belief_ = std::move(next);
+  rng_ = rng;
   depleted_ = !plausible;
-  if (depleted_) filter_.Reseed(features, rng_, belief_);
   last_features_ = std::move(features);
   return absl::OkStatus();
 }

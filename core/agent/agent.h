@@ -52,8 +52,9 @@ class Agent {
 
   void Reset(uint64_t seed);
 
-  // INVALID_ARGUMENT for an action out of range or a malformed observation; FAILED_PRECONDITION
-  // for an action before the first observation. On error the agent is unchanged.
+  // INVALID_ARGUMENT for an action out of range, a malformed observation, or one that the model
+  // turns into non-finite particles or weights; FAILED_PRECONDITION for an action before the
+  // first observation. On error the agent is unchanged.
   absl::Status Observe(std::optional<int> executed_action, const Observation& observation);
 
   // FAILED_PRECONDITION before the first observation. `stop` adds a deadline or cancel flag to the

@@ -93,6 +93,58 @@ TEST(AgentTest, BeliefThatCannotExplainTheHistoryIsReseededFromTheProposer) {
   EXPECT_EQ((*agent)->belief().step, 1);
 }
 
+// The corridor's perfect sensor, but its proposer overflows past 1e30 as floor/v1's did on a
+// wall distance of -5e37 (found by fuzz_session): the states it proposes there are NaN.
+class OverflowingCorridorModel final : public models::ObservationModel {
+ public:
+  const models::ObservationModelSpecs& specs() const override { return specs_; }
+  absl::StatusOr<Features> Encode(const Observation& o) const override {
+    return corridor_.Encode(o);
+  }
+  void Density(const Features& f, const StateMatrix& s, Eigen::VectorXf& out) const override {
+    corridor_.Density(f, s, out);
+  }
+  void Propose(const Features& f, int n, Rng&, StateMatrix& out) const override {
+    out.setConstant(n, 1, std::fabs(f[0]) > 1e30f ? NAN : f[0]);
+  }
+  void Generate(StateRow s, Rng& rng, Features& out) const override {
+    corridor_.Generate(s, rng, out);
+  }
+
+ private:
+  vts::testing::CorridorModel corridor_;
+  models::ObservationModelSpecs specs_{"corridor-overflowing", "corridor", 1, 1, false};
+};
+
+TEST(AgentTest, AnUpdateThatLeavesANonFiniteBeliefIsRefusedAndChangesNothing) {
+  const auto make = [] {
+    auto agent = Agent::Create(std::make_shared<vts::testing::Corridor>(),
+                               std::make_shared<OverflowingCorridorModel>(), AgentOptions{});
+    EXPECT_THAT(agent, IsOk());
+    (*agent)->Reset(1);
+    EXPECT_THAT((*agent)->Observe(std::nullopt, Observation::FromValues({2.0f})), IsOk());
+    return std::move(agent).value();
+  };
+  auto agent = make();
+  const AgentState before = agent->state();
+  // No particle explains x = 3e37, so the belief is re-seeded from the proposer: NaN states.
+  EXPECT_THAT(agent->Observe(0, Observation::FromValues({3e37f})),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("non-finite belief")));
+  const AgentState after = agent->state();
+  EXPECT_EQ(after.belief.particles.states, before.belief.particles.states);
+  EXPECT_EQ(after.belief.particles.weights, before.belief.particles.weights);
+  EXPECT_EQ(after.belief.step, before.belief.step);
+  EXPECT_EQ(after.rng, before.rng);
+  EXPECT_EQ(*after.last_features, *before.last_features);
+  EXPECT_EQ(after.depleted, before.depleted);
+  // It goes on exactly as an agent that never saw the refused observation.
+  auto twin = make();
+  ASSERT_THAT(agent->Observe(0, Observation::FromValues({1.0f})), IsOk());
+  ASSERT_THAT(twin->Observe(0, Observation::FromValues({1.0f})), IsOk());
+  EXPECT_EQ(agent->belief().particles.states, twin->belief().particles.states);
+  EXPECT_EQ(agent->state().rng, twin->state().rng);
+}
+
 TEST(AgentTest, CreateValidates) {
   AgentOptions options;
   options.filter.likelihood_rule = belief::LikelihoodRule::kReferenceAdditive;
