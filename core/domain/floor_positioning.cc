@@ -173,6 +173,11 @@ absl::Status FloorPositioning::ValidateObservation(const Observation& o) const {
       return absl::InvalidArgumentError(
           absl::StrCat("observation value ", k, " is not finite (", o.values[k], ")"));
     }
+    if (std::fabs(o.values[k]) > kObservationLimit) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("observation value ", k, " is ", o.values[k], "; a wall distance lies in [-",
+                       kObservationLimit, ", ", kObservationLimit, "]"));
+    }
   }
   return absl::OkStatus();
 }

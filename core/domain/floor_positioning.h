@@ -38,6 +38,9 @@ class FloorPositioning final : public Domain {
   static constexpr float kMiddleWall = 0.5f;
   static constexpr double kStep = 0.05;
   static constexpr float kSensorNoise = 0.01f;
+  // Observation values beyond ±kObservationLimit are refused: no wall of the 2 x 1 map is farther
+  // than 2.24, and far larger finite values overflowed floor/v1's proposer (NaN states at -5e37).
+  static constexpr float kObservationLimit = 100.0f;
   static constexpr double kRadius = 0.1;
 
   // A vertical segment at x from y_lo to y_hi; it blocks and is seen only strictly inside its band.

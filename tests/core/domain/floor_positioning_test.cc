@@ -320,6 +320,18 @@ TEST(FloorPositioningTest, ValidateObservation) {
   nan_obs.values[2] = std::nanf("");
   EXPECT_THAT(floor.ValidateObservation(nan_obs),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("value 2 is not finite")));
+  // Sensor noise may take a reading a little past the map; huge finite values are no reading of
+  // it (one of -5e37 overflowed floor/v1's proposer, found by fuzz_session).
+  Observation noisy = ok;
+  noisy.values = {-0.03f, 2.2f, -FloorPositioning::kObservationLimit, FloorPositioning::kObservationLimit};
+  EXPECT_THAT(floor.ValidateObservation(noisy), IsOk());
+  Observation huge = ok;
+  huge.values[2] = -5.03185e37f;
+  EXPECT_THAT(floor.ValidateObservation(huge),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("value 2 is -5.03185e+37")));
+  huge.values[2] = 100.5f;
+  EXPECT_THAT(floor.ValidateObservation(huge),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("lies in [-100, 100]")));
 }
 
 TEST(DomainFactoryTest, OverridesAndErrors) {
