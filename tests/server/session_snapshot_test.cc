@@ -107,6 +107,23 @@ TEST(SessionSnapshotTest, AnObservationThatEncodesToNonFiniteFeaturesIsRefused) 
   EXPECT_EQ(SerializeSession(session), before);
 }
 
+// Found by fuzz_session (regress-wall-distance-overflows-proposer): a wall distance of -5e37
+// still encoded to finite floor/v1 features, but the proposer overflowed on them; the session
+// re-seeded its depleted belief with NaN states, which no replica could then restore.
+TEST(SessionSnapshotTest, AWallDistanceThatOverflowsTheProposerIsRefused) {
+  Session session = NewTestSession("floor/v1", 5, kModels);
+  ASSERT_NE(session.agent, nullptr);
+  const std::string before = SerializeSession(session);
+  const Observation huge = Observation::FromValues({1.10338f, 0.378971f, -5.03185e37f, -2.66061e-18f});
+  const absl::Status st = session.agent->Observe(std::nullopt, huge);
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument) << st;
+  EXPECT_TRUE(session.agent->belief().particles.states.allFinite());
+  EXPECT_EQ(SerializeSession(session), before);
+  // The session goes on with a real observation and still restores.
+  ASSERT_TRUE(session.agent->Observe(std::nullopt, Observation::FromValues(testing::kObservation)).ok());
+  EXPECT_TRUE(ParseSession("s-test", SerializeSession(session), TestAgentFactory(kModels)).ok());
+}
+
 TEST(SessionSnapshotTest, EveryTruncationIsDataLoss) {
   Session session = NewTestSession("floor/oracle", 2);
   ASSERT_TRUE(session.agent->Observe(std::nullopt, Observation::FromValues(testing::kObservation)).ok());
