@@ -10,8 +10,9 @@ int64_t Now() { return std::chrono::steady_clock::now().time_since_epoch().count
 
 }  // namespace
 
-MemorySessionStore::MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout)
-    : max_sessions_(max_sessions), idle_timeout_(idle_timeout) {}
+MemorySessionStore::MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout,
+                                       std::function<std::string()> new_id)
+    : max_sessions_(max_sessions), idle_timeout_(idle_timeout), new_id_(std::move(new_id)) {}
 
 MemorySessionStore::~MemorySessionStore() { expiry_.Stop(); }
 
@@ -55,7 +56,7 @@ absl::StatusOr<SessionLease> MemorySessionStore::Create(Session session, int ten
     std::lock_guard<std::mutex> lock(mutex_);
     room = CheckRoomLocked(tenant, tenant_cap);
     if (room.ok()) {
-      session.id = NewSessionId();
+      session.id = new_id_();
       const std::string id = session.id;
       ++by_tenant_[tenant];
       ++by_model_[session.model];

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
+#include <string>
 
 #include "server/periodic_task.h"
 #include "server/session_store.h"
@@ -14,7 +16,10 @@ namespace vts::server {
 
 class MemorySessionStore final : public SessionStore {
  public:
-  MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout);
+  // `new_id` names each created session: NewSessionId's 128 random bits unless a caller (the
+  // fuzz_session target, whose runs must not depend on the kernel's randomness) passes its own.
+  MemorySessionStore(int max_sessions, std::chrono::milliseconds idle_timeout,
+                     std::function<std::string()> new_id = NewSessionId);
   ~MemorySessionStore() override;  // stops the expiry thread
 
   absl::StatusOr<SessionLease> Create(Session session, int tenant_cap) override;
@@ -46,6 +51,7 @@ class MemorySessionStore final : public SessionStore {
 
   const int max_sessions_;
   const std::chrono::milliseconds idle_timeout_;
+  const std::function<std::string()> new_id_;
   std::mutex mutex_;  // guards everything below
   std::map<std::string, Entry> sessions_;
   std::map<std::string, int> by_tenant_;  // live sessions per tenant, tenants with none erased

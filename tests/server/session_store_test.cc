@@ -203,6 +203,26 @@ TYPED_TEST(SessionStoreTest, IdleSessionsExpire) {
   EXPECT_EQ(store->Count().value_or(-1), 0);
 }
 
+TEST(MemorySessionStoreTest, NamesSessionsWithTheIdSourceItIsGiven) {
+  int made = 0;
+  MemorySessionStore store(4, std::chrono::minutes(1),
+                           [&made] { return "s-counted-" + std::to_string(++made); });
+  absl::StatusOr<SessionLease> first = store.Create(NewTestSession("floor/oracle", 7), 0);
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ((*first)->id, "s-counted-1");
+  first = absl::UnknownError("released");
+  absl::StatusOr<SessionLease> second = store.Create(NewTestSession("floor/oracle", 7), 0);
+  ASSERT_TRUE(second.ok()) << second.status();
+  EXPECT_EQ((*second)->id, "s-counted-2");
+  second = absl::UnknownError("released");
+  EXPECT_TRUE(store.Acquire("s-counted-1", "").ok());
+  // By default the ids are random.
+  MemorySessionStore random(4, std::chrono::minutes(1));
+  absl::StatusOr<SessionLease> lease = random.Create(NewTestSession("floor/oracle", 7), 0);
+  ASSERT_TRUE(lease.ok()) << lease.status();
+  EXPECT_THAT((*lease)->id, ::testing::MatchesRegex("s-[0-9a-f]{32}"));
+}
+
 // --- A shared store: two replicas (two stores with their own caches) on one Redis. ---
 
 class RedisReplicasTest : public ::testing::Test {
