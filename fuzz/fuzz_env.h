@@ -3,13 +3,15 @@
 // models/), loaded and warmed once per process as vts-server does it, before the first input
 // (InitializeTarget, every target's LLVMFuzzerInitialize); the input layout of a control byte and
 // the bytes it governs (WithControlByte); the agent factory that builds a session as Reset does
-// (settings overlaid on the domain's tuned defaults) and rebuilds a stored one; and Fail(), which
+// (settings overlaid on the domain's tuned defaults, without time budgets or extra search threads)
+// and rebuilds a stored one; and Fail(), which
 // turns a broken invariant into a crash so that libFuzzer keeps the input like any other finding.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <chrono>
 #include <cstdlib>
 #include <initializer_list>
 #include <string>
@@ -71,7 +73,18 @@ int WithControlByte(const uint8_t* data, size_t size, Check check) {
   return 0;
 }
 
-// As PlanningService::MakeAgent: UNAVAILABLE for a model this process does not host.
+// A run with a fixed -seed and -runs must walk the same inputs on any machine, so nothing a
+// target runs may depend on the clock or on thread timing: plans stop at their query cap alone
+// (no time budget; the targets pass no deadline either) and search on one thread (a second
+// thread's coverage counters race with the first's). Applied to every session's options and to
+// every per-decision override.
+inline void WithoutClockOrThreads(planner::PlannerOptions& planner) {
+  planner.time_budget = std::chrono::microseconds(0);
+  planner.threads = 1;
+}
+
+// As PlanningService::MakeAgent (UNAVAILABLE for a model this process does not host), with
+// WithoutClockOrThreads.
 inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
     const std::string& model, const v1::PlannerSettings& settings,
     const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) {
@@ -80,6 +93,7 @@ inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
   absl::StatusOr<agent::AgentOptions> options =
       wire::ApplySettings(settings, filter, (*entry)->defaults);
   if (!options.ok()) return options.status();
+  WithoutClockOrThreads(options->planner);
   return server::MakeSessionAgent(**entry, task, *options, seed);
 }
 

@@ -9,9 +9,10 @@
 // 5 CloseSession, 6 ObserveAndPlan with the observation replaced by one the session's domain
 // senses at its first particle (so beliefs move as in an episode); bit 7: the call comes from a
 // second tenant (capped at 2 sessions of the store's 4). A session_id of one byte b names the
-// (b mod n)-th session created so far (ids are random). To keep one input fast, plans stop after
-// 16 simulations, and a session has at most 32 particles in its belief and per tree node (32 when
-// the Reset leaves them unset; calls asking for more are skipped).
+// (b mod n)-th session created so far (ids count up, so that runs repeat). To keep one input
+// fast, plans stop after 16 simulations, and a session has at most 32 particles in its belief and
+// per tree node (32 when the Reset leaves them unset; calls asking for more are skipped). Plans
+// have no time budget and one search thread (fuzz_env.h, WithoutClockOrThreads).
 //
 // Invariants, after every call: errors are clean statuses of the expected codes; a failed call
 // leaves its session exactly as it was (its snapshot bytes are unchanged), except that
@@ -23,6 +24,7 @@
 #include <map>
 #include <vector>
 
+#include "absl/strings/str_format.h"
 #include "fuzz/fuzz_env.h"
 #include "server/memory_session_store.h"
 #include "wire/client_text.h"
@@ -42,7 +44,11 @@ constexpr int64_t kPlanQueries = 16;
 
 class Driver {
  public:
-  Driver() : store_(kMaxSessions, std::chrono::minutes(10)) {}
+  // Session ids count up ("s-" and 32 hex digits, like NewSessionId's): random ones would make
+  // the store's map and the comparisons libFuzzer traces differ from run to run.
+  Driver()
+      : store_(kMaxSessions, std::chrono::minutes(10),
+               [this] { return absl::StrFormat("s-%032x", ++made_); }) {}
 
   void Run(int op, const std::string& tenant, const uint8_t* data, size_t size);
 
@@ -71,6 +77,7 @@ class Driver {
     return *metrics;
   }
 
+  int made_ = 0;  // sessions created
   server::MemorySessionStore store_;
   planner::PlannerWorkspace workspace_;
   std::vector<std::string> ids_;  // created, in order (closed ones included)
@@ -162,6 +169,7 @@ absl::Status Driver::ObserveWork(const Request& req, const v1::PlannerSettings* 
                                                     std::chrono::system_clock::time_point::max(),
                                                     nullptr));
     setup->stop = StopCondition::Queries(kPlanQueries);
+    if (setup->override_options.has_value()) WithoutClockOrThreads(*setup->override_options);
   }
   v1::ObserveAndPlanResponse resp;
   server::ServiceMetrics& metrics = Metrics();
@@ -192,6 +200,7 @@ absl::Status Driver::Plan(const v1::PlanRequest& req, const std::string& tenant)
                        server::PreparePlan(*lease, req.settings(),
                                            std::chrono::system_clock::time_point::max(), nullptr));
   setup.stop = StopCondition::Queries(kPlanQueries);
+  if (setup.override_options.has_value()) WithoutClockOrThreads(*setup.override_options);
   v1::PlanResponse resp;
   VTS_RETURN_IF_ERROR(server::PlanLocked(*lease, std::move(setup), workspace_, Metrics(), &resp));
   const domain::DomainSpec& spec = lease->agent->domain().spec();
