@@ -7,8 +7,8 @@
 #   fuzz_seeds    writes the committed seed corpus fuzz/corpus/TARGET/
 # In the normal (GCC) tree with tests on, it registers the ctest runs instead, when clang and its
 # fuzzer runtime are installed: fuzz_build (a fixture: scripts/fuzz.sh build into
-# build/fuzz-build/) and fuzz_TARGET, each replaying the committed corpus and fuzzing for
-# VTS_FUZZ_TEST_SECONDS.
+# build/fuzz-build/) and fuzz_TARGET (scripts/fuzz.sh check TARGET VTS_FUZZ_RUNS_TARGET), each
+# replaying the committed corpus read-only and then running a fixed number of executions.
 set(VTS_FUZZ_TARGETS request image session snapshot)
 
 if(NOT VTS_FUZZ)
@@ -26,10 +26,15 @@ if(NOT VTS_FUZZ)
     message(STATUS "clang++ or its libFuzzer runtime (libclang-rt-14-dev) missing: no fuzz tests")
     return()
   endif()
-  # A fixed -seed: every CI run walks the same mutation sequence (as far as its time allows), so
-  # a red run is a regression that reproduces, not a lucky new find; long runs (scripts/fuzz.sh
-  # TARGET SECONDS) draw their own seeds and explore.
-  set(VTS_FUZZ_TEST_SECONDS 15 CACHE STRING "Seconds each ctest fuzz_TARGET run fuzzes")
+  # A fixed -seed, a fixed count of executions, the committed corpus alone and no clock or
+  # thread timing inside the targets: every CI run executes the very same inputs on any machine,
+  # so a red run is a regression that reproduces, not a lucky new find. Long runs
+  # (scripts/fuzz.sh TARGET SECONDS) draw their own seeds and explore. The counts keep each run
+  # well under a minute on the 2-core machine (docs/service.md, "Fuzzing").
+  set(VTS_FUZZ_RUNS_request 800000 CACHE STRING "Executions of ctest's fuzz_request in all")
+  set(VTS_FUZZ_RUNS_image 200000 CACHE STRING "Executions of ctest's fuzz_image in all")
+  set(VTS_FUZZ_RUNS_session 6000 CACHE STRING "Executions of ctest's fuzz_session in all")
+  set(VTS_FUZZ_RUNS_snapshot 60000 CACHE STRING "Executions of ctest's fuzz_snapshot in all")
   set(fuzz_env FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-build)
   add_test(NAME fuzz_build COMMAND ${CMAKE_COMMAND} -E env ${fuzz_env}
                                    ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh build
@@ -38,7 +43,7 @@ if(NOT VTS_FUZZ)
   foreach(name ${VTS_FUZZ_TARGETS})
     add_test(NAME fuzz_${name}
              COMMAND ${CMAKE_COMMAND} -E env ${fuzz_env} FUZZ_NO_BUILD=1
-                     ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${name} ${VTS_FUZZ_TEST_SECONDS} -seed=1
+                     ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh check ${name} ${VTS_FUZZ_RUNS_${name}}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(fuzz_${name} PROPERTIES FIXTURES_REQUIRED vts_fuzz_build TIMEOUT 600)
   endforeach()
