@@ -92,6 +92,16 @@ HttpAnswer AnswerMetricsRequest(const std::string& request_head,
   return answer;
 }
 
+std::string HttpResponseBytes(const HttpAnswer& answer) {
+  std::string response =
+      absl::StrCat("HTTP/1.1 ", answer.code, " ", Reason(answer.code), "\r\n",
+                   answer.code == 200 ? "Content-Type: text/plain; version=0.0.4\r\n"
+                                      : "Content-Type: text/plain\r\n",
+                   "Content-Length: ", answer.body.size(), "\r\nConnection: close\r\n\r\n");
+  if (!answer.head_only) response += answer.body;
+  return response;
+}
+
 absl::StatusOr<std::unique_ptr<MetricsHttpServer>> MetricsHttpServer::Start(
     const std::string& host, int port, std::shared_ptr<prometheus::Registry> registry) {
   std::string bind_host(absl::StripSuffix(absl::StripPrefix(host, "["), "]"));
@@ -176,14 +186,7 @@ void MetricsHttpServer::Answer(int fd) {
   const auto until = std::chrono::steady_clock::now() + kConnectionTime;
   const std::string head = ReadHead(fd, until);
   if (head.empty()) return;  // a probe that only connects
-  const HttpAnswer answer = AnswerMetricsRequest(head, *registry_);
-  std::string response =
-      absl::StrCat("HTTP/1.1 ", answer.code, " ", Reason(answer.code), "\r\n",
-                   answer.code == 200 ? "Content-Type: text/plain; version=0.0.4\r\n"
-                                      : "Content-Type: text/plain\r\n",
-                   "Content-Length: ", answer.body.size(), "\r\nConnection: close\r\n\r\n");
-  if (!answer.head_only) response += answer.body;
-  WriteAll(fd, response, until);
+  WriteAll(fd, HttpResponseBytes(AnswerMetricsRequest(head, *registry_)), until);
 }
 
 }  // namespace vts::server

@@ -42,7 +42,7 @@ class MetricsHttpServer {
   std::thread thread_;
 };
 
-// The status line and body for one raw HTTP request head (exposed for tests).
+// The status line and body for one raw HTTP request head (exposed for tests and fuzz_metrics).
 struct HttpAnswer {
   int code = 200;
   std::string body;
@@ -50,5 +50,8 @@ struct HttpAnswer {
 };
 HttpAnswer AnswerMetricsRequest(const std::string& request_head,
                                 const prometheus::Registry& registry);
+// The bytes sent back for `answer`: status line, headers (Content-Length is the body's size) and,
+// unless head_only, the body.
+std::string HttpResponseBytes(const HttpAnswer& answer);
 
 }  // namespace vts::server

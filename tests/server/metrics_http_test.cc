@@ -26,5 +26,14 @@ TEST(MetricsHttpTest, AnswersMetricsWithAQueryAndRefusesOtherPaths) {
   EXPECT_EQ(AnswerMetricsRequest("no line end", registry).code, 400);
 }
 
+TEST(MetricsHttpTest, ResponseBytesCarryTheBodysLengthAndNoBodyForHead) {
+  EXPECT_EQ(HttpResponseBytes({404, "not found\n", false}),
+            "HTTP/1.1 404 Not Found\r\nContent-Type: text/plain\r\nContent-Length: 10\r\n"
+            "Connection: close\r\n\r\nnot found\n");
+  EXPECT_EQ(HttpResponseBytes({200, "vts 1\n", true}),
+            "HTTP/1.1 200 OK\r\nContent-Type: text/plain; version=0.0.4\r\nContent-Length: 6\r\n"
+            "Connection: close\r\n\r\n");
+}
+
 }  // namespace
 }  // namespace vts::server
