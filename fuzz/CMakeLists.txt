@@ -3,13 +3,14 @@
 # In a clang build tree configured by scripts/fuzz.sh (-DVTS_FUZZ=ON, every library of ours built
 # with -fsanitize=fuzzer-no-link,address,undefined; the Debian libraries, built with GCC against
 # libstdc++, link unchanged) this folder builds
-#   fuzz_request  fuzz_image  fuzz_session  fuzz_snapshot   the targets (one *_fuzzer.cc each)
+#   fuzz_request  fuzz_image  fuzz_session  fuzz_snapshot  fuzz_metrics   the targets (one
+#                 *_fuzzer.cc each)
 #   fuzz_seeds    writes the committed seed corpus fuzz/corpus/TARGET/
 # In the normal (GCC) tree with tests on, it registers the ctest runs instead, when clang and its
 # fuzzer runtime are installed: fuzz_build (a fixture: scripts/fuzz.sh build into
 # build/fuzz-build/) and fuzz_TARGET (scripts/fuzz.sh check TARGET VTS_FUZZ_RUNS_TARGET), each
 # replaying the committed corpus read-only and then running a fixed number of executions.
-set(VTS_FUZZ_TARGETS request image session snapshot)
+set(VTS_FUZZ_TARGETS request image session snapshot metrics)
 
 if(NOT VTS_FUZZ)
   # Sanitizer trees (scripts/sanitize.sh) leave them out: the fuzz runs carry ASan and UBSan.
@@ -35,6 +36,7 @@ if(NOT VTS_FUZZ)
   set(VTS_FUZZ_RUNS_image 200000 CACHE STRING "Executions of ctest's fuzz_image in all")
   set(VTS_FUZZ_RUNS_session 6000 CACHE STRING "Executions of ctest's fuzz_session in all")
   set(VTS_FUZZ_RUNS_snapshot 60000 CACHE STRING "Executions of ctest's fuzz_snapshot in all")
+  set(VTS_FUZZ_RUNS_metrics 200000 CACHE STRING "Executions of ctest's fuzz_metrics in all")
   set(fuzz_env FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz-build)
   add_test(NAME fuzz_build COMMAND ${CMAKE_COMMAND} -E env ${fuzz_env}
                                    ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh build
@@ -70,4 +72,5 @@ target_link_libraries(fuzz_image PRIVATE ZLIB::ZLIB)
 add_executable(fuzz_seeds make_seeds.cc)
 target_link_libraries(fuzz_seeds PRIVATE vts_fuzz_env)
 
-add_custom_target(fuzz_all DEPENDS fuzz_request fuzz_image fuzz_session fuzz_snapshot fuzz_seeds)
+add_custom_target(fuzz_all DEPENDS fuzz_request fuzz_image fuzz_session fuzz_snapshot fuzz_metrics
+                                    fuzz_seeds)

@@ -2,7 +2,7 @@
 // fuzz_seeds DIR: writes the committed seed corpus (fuzz/corpus/TARGET/seed-*) in each target's
 // input format (see the *_fuzzer.cc headers): well-formed requests of every type, PNG/JPEG/raw
 // images of the Light-Dark shape sensed from the domain, short episodes on every hosted model,
-// and snapshots of real sessions. Deterministic; `scripts/fuzz.sh seeds` runs it.
+// snapshots of real sessions, and metrics request heads. Deterministic; `scripts/fuzz.sh seeds` runs it.
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
@@ -222,6 +222,17 @@ void SnapshotSeeds(const fs::path& dir) {
   }
 }
 
+// Request heads as a scraper, a browser, a port scanner and a broken client send them.
+void MetricsSeeds(const fs::path& dir) {
+  Write(dir, "get", "GET /metrics HTTP/1.1\r\nHost: 127.0.0.1:9464\r\nAccept: */*\r\n\r\n");
+  Write(dir, "get-query", "GET /metrics?name[]=vts_requests_total HTTP/1.1\r\nHost: x\r\n\r\n");
+  Write(dir, "head", "HEAD /metrics HTTP/1.0\n\n");
+  Write(dir, "post", "POST /metrics HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
+  Write(dir, "other-path", "GET /favicon.ico HTTP/1.1\r\n\r\n");
+  Write(dir, "http09", "GET /metrics\r\n\r\n");
+  Write(dir, "tls-hello", std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03", 11));
+}
+
 }  // namespace
 }  // namespace vts::fuzz
 
@@ -235,5 +246,6 @@ int main(int argc, char** argv) {
   vts::fuzz::ImageSeeds(dir / "image");
   vts::fuzz::SessionSeeds(dir / "session");
   vts::fuzz::SnapshotSeeds(dir / "snapshot");
+  vts::fuzz::MetricsSeeds(dir / "metrics");
   return 0;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # libFuzzer targets of fuzz/ (docs/service.md, "Fuzzing"), built with clang, ASan and UBSan into
 # $FUZZ_BUILD_DIR (default build-fuzz/).
-#   scripts/fuzz.sh build                 configure and build the targets (request image session snapshot)
+#   scripts/fuzz.sh build                 configure and build the targets (request image session snapshot metrics)
 #   scripts/fuzz.sh TARGET SECONDS [ARGS] build, then fuzz TARGET for SECONDS (ARGS go to libFuzzer)
 #   scripts/fuzz.sh all SECONDS           each target in turn, SECONDS each
 #   scripts/fuzz.sh check TARGET RUNS     what ctest runs: replay the committed corpus, then fuzz
@@ -19,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${FUZZ_BUILD_DIR:-build-fuzz}
-targets=(request image session snapshot)
+targets=(request image session snapshot metrics)
 usage() { echo "usage: scripts/fuzz.sh build | seeds | all SECONDS | check TARGET RUNS | TARGET SECONDS [libFuzzer args]  (TARGET: ${targets[*]})" >&2; exit 2; }
 
 build_targets() {
@@ -89,7 +89,7 @@ case "${1:-}" in
     [ $# -eq 2 ] || usage
     build_targets
     for t in "${targets[@]}"; do run_target "$t" "$2"; done ;;
-  request|image|session|snapshot)
+  request|image|session|snapshot|metrics)
     [ $# -ge 2 ] || usage
     build_targets
     run_target "$@" ;;
