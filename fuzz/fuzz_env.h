@@ -83,18 +83,25 @@ inline void WithoutClockOrThreads(planner::PlannerOptions& planner) {
   planner.threads = 1;
 }
 
-// As PlanningService::MakeAgent (UNAVAILABLE for a model this process does not host), with
-// WithoutClockOrThreads.
+// As PlanningService::MakeAgent, with WithoutClockOrThreads: a session on `entry` (Reset passes
+// the one it resolved, "<name>/latest" to a version) ...
+inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
+    const server::ModelEntry& entry, const v1::PlannerSettings& settings,
+    const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) {
+  absl::StatusOr<agent::AgentOptions> options =
+      wire::ApplySettings(settings, filter, entry.defaults);
+  if (!options.ok()) return options.status();
+  WithoutClockOrThreads(options->planner);
+  return server::MakeSessionAgent(entry, task, *options, seed);
+}
+
+// ... or on the model a stored session names (UNAVAILABLE for one this process does not host).
 inline absl::StatusOr<std::unique_ptr<agent::Agent>> MakeAgent(
     const std::string& model, const v1::PlannerSettings& settings,
     const v1::FilterSettings& filter, const domain::TaskOverrides& task, uint64_t seed) {
   absl::StatusOr<std::shared_ptr<const server::ModelEntry>> entry = Registry().FindForSession(model);
   if (!entry.ok()) return absl::UnavailableError("this process does not host the model");
-  absl::StatusOr<agent::AgentOptions> options =
-      wire::ApplySettings(settings, filter, (*entry)->defaults);
-  if (!options.ok()) return options.status();
-  WithoutClockOrThreads(options->planner);
-  return server::MakeSessionAgent(**entry, task, *options, seed);
+  return MakeAgent(**entry, settings, filter, task, seed);
 }
 
 inline server::SessionAgentFactory AgentFactory() {

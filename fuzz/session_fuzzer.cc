@@ -106,13 +106,15 @@ absl::Status Driver::Reset(v1::ResetRequest req, const std::string& tenant) {
   VTS_ASSIGN_OR_RETURN(const domain::TaskOverrides task, wire::TaskFromProto(req.task(), "task"));
   const bool restart = !req.session_id().empty();
   if (!restart) VTS_RETURN_IF_ERROR(store_.CheckRoom(tenant, TenantCap(tenant)));
+  // The session keeps the version Reset resolved ("floor/latest" is a name for new sessions
+  // only): the fuzzer found that this harness, keeping the alias, could not build its agent.
   VTS_ASSIGN_OR_RETURN(std::unique_ptr<agent::Agent> agent,
-                       MakeAgent(req.model(), req.settings(), req.filter(), task, req.seed()));
+                       MakeAgent(*entry, req.settings(), req.filter(), task, req.seed()));
   std::optional<SessionLease> lease;
   if (restart) {
     VTS_ASSIGN_OR_RETURN(lease, store_.Acquire(req.session_id(), tenant));
     Session& session = **lease;
-    session.model = req.model();
+    session.model = entry->name;
     session.task = task;
     session.agent = std::move(agent);
     session.last_call.reset();
@@ -120,7 +122,7 @@ absl::Status Driver::Reset(v1::ResetRequest req, const std::string& tenant) {
   } else {
     Session session;
     session.tenant = tenant;
-    session.model = req.model();
+    session.model = entry->name;
     session.task = task;
     session.agent = std::move(agent);
     VTS_ASSIGN_OR_RETURN(lease, store_.Create(std::move(session), TenantCap(tenant)));
